@@ -1,0 +1,213 @@
+"""Review an MCAP run log (written by fmu_gearbox.runlog.McapLogger).
+
+  info RUN.mcap [--json]                         channels, counts, time span, metadata, attachments
+  summary RUN.mcap [--json] [--from T0 --to T1]  LSC, mesh forces, TE, contact, power (simulate --json keys)
+  spectrum RUN.mcap SIGNAL [--from --to] [--png FILE] [--json]   peaks labelled by order
+  plot RUN.mcap SIGNAL... --png FILE [--from --to]
+  report RUN.mcap --html FILE [--from --to]
+  export RUN.mcap SIGNAL... --format csv|parquet|npz --out FILE [--from --to]
+  recover BROKEN.mcap FIXED.mcap
+
+SIGNAL is INSTANCE.VARIABLE, e.g. gearbox.sun_planet[1].force (`info` lists the instances and
+`info --signals` every signal).  Times in seconds of simulation time.  A truncated file (a killed
+run) is read in stream mode with a note; `recover` writes an indexed copy.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+
+def add_arguments(p) -> None:
+    sub = p.add_subparsers(dest="review_command", metavar="COMMAND")
+    sub.required = True
+
+    def window(q):
+        q.add_argument("--from", dest="t_from", type=float, default=None, metavar="T0", help="window start [s]")
+        q.add_argument("--to", dest="t_to", type=float, default=None, metavar="T1", help="window end [s]")
+
+    q = sub.add_parser("info", help="channels, message counts, time span, metadata, attachments")
+    q.add_argument("run_log", metavar="RUN.mcap")
+    q.add_argument("--json", action="store_true", help="print the JSON document")
+    q.add_argument("--signals", action="store_true", help="also list every logged signal with its unit")
+
+    q = sub.add_parser("summary", help="LSC, mesh forces, TE, contact fractions, power balance")
+    q.add_argument("run_log", metavar="RUN.mcap")
+    q.add_argument("--json", action="store_true", help="print the JSON document (simulate --json keys)")
+    window(q)
+
+    q = sub.add_parser("spectrum", help="amplitude spectrum with peaks labelled by order")
+    q.add_argument("run_log", metavar="RUN.mcap")
+    q.add_argument("signal", metavar="SIGNAL")
+    q.add_argument("--png", default=None, metavar="FILE", help="also save the labelled spectrum")
+    q.add_argument("--peaks", type=int, default=12, help="number of strongest peaks listed")
+    q.add_argument("--nominal", action="store_true", help="order frequencies from the nominal kinematics, "
+                   "not the mean logged speeds")
+    q.add_argument("--json", action="store_true", help="print the peaks as JSON")
+    window(q)
+
+    q = sub.add_parser("plot", help="signals over time into a PNG")
+    q.add_argument("run_log", metavar="RUN.mcap")
+    q.add_argument("signals", nargs="+", metavar="SIGNAL")
+    q.add_argument("--png", required=True, metavar="FILE")
+    window(q)
+
+    q = sub.add_parser("report", help="one HTML page: run info, summary tables, plots, spectrum")
+    q.add_argument("run_log", metavar="RUN.mcap")
+    q.add_argument("--html", required=True, metavar="FILE")
+    window(q)
+
+    q = sub.add_parser("export", help="signals as CSV, Parquet or NPZ")
+    q.add_argument("run_log", metavar="RUN.mcap")
+    q.add_argument("signals", nargs="+", metavar="SIGNAL")
+    q.add_argument("--format", required=True, choices=("csv", "parquet", "npz"))
+    q.add_argument("--out", required=True, metavar="FILE")
+    window(q)
+
+    q = sub.add_parser("recover", help="rewrite a truncated log into a valid, indexed file")
+    q.add_argument("broken", metavar="BROKEN.mcap")
+    q.add_argument("fixed", metavar="FIXED.mcap")
+
+
+def run(args) -> int:
+    from ..review.reader import RunLog
+
+    cmd = args.review_command
+    if cmd == "recover":
+        from ..review.recover import recover
+        r = recover(args.broken, args.fixed)
+        print(f"{args.fixed}: {r['messages']} messages kept from {r['chunks']} complete chunks, "
+              f"{r['metadata']} metadata records, {r['attachments']} attachments")
+        for topic, n in sorted(r["per_topic"].items()):
+            print(f"  {topic:32s} {n}")
+        print(f"  read {r['bytes_read']} bytes; stopped by: {r['stopped_by'] or 'end of file (nothing torn)'}")
+        return 0
+    with RunLog(args.run_log) as log:
+        if log.truncated and not getattr(args, "json", False):
+            print(f"note: {log.note}")
+        return _COMMANDS[cmd](log, args)
+
+
+def _info(log, args) -> int:
+    doc = log.info()
+    if args.signals:
+        doc["signals"] = {s: log.unit(s) for s in log.signals()}
+    if args.json:
+        print(json.dumps(doc, indent=1))
+        return 0
+    print(f"{doc['file']}: {doc['size_bytes']} bytes, {doc['messages']} messages in {doc['chunks']} chunks, "
+          f"t = {doc['time_span_s'][0]:g} .. {doc['time_span_s'][1]:g} s")
+    print("channels:")
+    for c in doc["channels"]:
+        extra = f", {c['fields']} fields" if "fields" in c else ""
+        print(f"  {c['topic']:28s} {c['messages']:8d}  {c['schema']}{extra}")
+    print("metadata:")
+    for name, meta in doc["metadata"].items():
+        items = ", ".join(f"{k}={v}" for k, v in meta.items() if k not in ("json", "components", "connections"))
+        print(f"  {name}: {items[:300]}{'...' if len(items) > 300 else ''}")
+    print("attachments:")
+    for a in doc["attachments"]:
+        print(f"  {a['name']:40s} {a['bytes']:8d} B  {a['media_type']}")
+    if args.signals:
+        print("signals:")
+        for s, unit in doc["signals"].items():
+            print(f"  {s}  [{unit}]" if unit else f"  {s}")
+    return 0
+
+
+def _f(v, fmt=".6g"):
+    if isinstance(v, list):
+        return "[" + ", ".join(_f(x, fmt) for x in v) + "]"
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "n/a"
+    return format(v, fmt)
+
+
+def _summary(log, args) -> int:
+    from ..review.summary import summarize
+
+    s = summarize(log, args.t_from, args.t_to)
+    if args.json:
+        print(json.dumps(s, indent=1))
+        return 0
+    per = s.get("instances", {s["gearbox"]: s})
+    for name, d in per.items():
+        print(f"{name}: {d['duration_analysed_s']:.6g} s analysed from t = {d['window_s'][0]:.6g} s "
+              f"({d['transient_discarded_s']:.6g} s transient discarded, {d['samples']} samples)")
+        lsc = d["lsc"]
+        print(f"  LSC overall {lsc['overall']:.6f} over {lsc['mesh_cycles']} mesh cycles "
+              f"(FMU lsc_cycle max {_f(lsc['fmu_lsc_cycle_max'], '.6f')})")
+        print(f"    sun-planet  {_f(lsc['sun_planet'], '.6f')}")
+        print(f"    ring-planet {_f(lsc['ring_planet'], '.6f')}")
+        for mesh in ("sun_planet", "ring_planet"):
+            m = d["mesh_force_N"][mesh]
+            print(f"  {mesh} force [N]: mean {_f(m['mean'], '.1f')}  max {_f(m['max'], '.1f')}  "
+                  f"p2p {_f(m['peak_to_peak'], '.1f')}")
+        te = d["transmission_error_m"]
+        print(f"  TE p2p [um]: sun-planet {_f([x * 1e6 for x in te['sun_planet_peak_to_peak']], '.3f')}  "
+              f"ring-planet {_f([x * 1e6 for x in te['ring_planet_peak_to_peak']], '.3f')}  "
+              f"sun-to-carrier {te['sun_to_carrier_peak_to_peak'] * 1e6:.3f}")
+        c = d["contact"]
+        print(f"  contact: separation {c['separation_fraction']:.4f}, back side {c['back_side_fraction']:.4f}, "
+              f"wedging {c['wedging_fraction']:.4f} of {c['samples']} mesh samples")
+        acc = d["rms_acceleration"]
+        print("  RMS acceleration: " + ", ".join(
+            f"{m} {_f(acc[m].get('angular_rad_s2'), '.4g')} rad/s2 / {_f(acc[m].get('translational_m_s2'), '.4g')} m/s2"
+            for m in ("sun", "carrier", "ring")) + f", planets {_f(acc['planet']['translational_m_s2'], '.4g')} m/s2")
+        print(f"  planet bearing force max [N]: {_f(d['bearing_force_max_N']['planet'], '.1f')}")
+        p = d["power"]
+        print(f"  power: input {p['mean_input_power_W'] / 1e3:.2f} kW, shaft work in {p['input_work_J']:.6g} J, "
+              f"out {p['output_work_J']:.6g} J, imbalance {_f(d['power_balance_error'], '.3e')}")
+    return 0
+
+
+def _spectrum(log, args) -> int:
+    from ..review.spectrum import spectrum
+
+    r = spectrum(log, args.signal, args.t_from, args.t_to, n_peaks=args.peaks, nominal=args.nominal)
+    if args.png:
+        from ..review.plots import plot_spectrum
+        plot_spectrum(r, args.png)
+    if args.json:
+        print(json.dumps({k: v for k, v in r.items() if k not in ("freq", "amplitude")}, indent=1))
+        return 0
+    fq = r["frequencies_hz"]
+    print(f"{r['signal']} [{r['unit']}]: {r['samples']} samples, t = {r['window_s'][0]:g} .. {r['window_s'][1]:g} s, "
+          f"fs = {r['sample_rate_hz']:g} Hz, resolution {r['resolution_hz']:.4g} Hz")
+    if fq:
+        print(f"orders from {r['frequencies_from']}: f_m = {fq['mesh']:.3f} Hz, f_c = {fq['carrier']:.3f} Hz, "
+              f"f_sun = {fq['sun']:.3f} Hz, f_p,rel = {fq['planet_relative_to_carrier']:.3f} Hz")
+    print(f"{'frequency [Hz]':>15s} {'amplitude':>12s}  order")
+    for p in r["peaks"]:
+        lab = f"{p['label']} ({p['order_frequency_hz']:.3f} Hz)" if p["label"] else "-"
+        print(f"{p['frequency_hz']:15.3f} {p['amplitude']:12.4g}  {lab}")
+    if args.png:
+        print(f"wrote {args.png}")
+    return 0
+
+
+def _plot(log, args) -> int:
+    from ..review.plots import plot_signals
+
+    print(f"wrote {plot_signals(log, args.signals, args.png, args.t_from, args.t_to)}")
+    return 0
+
+
+def _report(log, args) -> int:
+    from ..review.plots import report
+
+    print(f"wrote {report(log, args.html, args.t_from, args.t_to)}")
+    return 0
+
+
+def _export(log, args) -> int:
+    from ..review.export import export
+
+    r = export(log, args.signals, args.format, args.out, args.t_from, args.t_to)
+    print(f"wrote {r['file']}: {r['rows']} rows, columns {', '.join(r['columns'])}")
+    return 0
+
+
+_COMMANDS = {"info": _info, "summary": _summary, "spectrum": _spectrum, "plot": _plot, "report": _report,
+             "export": _export}

@@ -1,0 +1,154 @@
+"""`review plot` (signals over time, PNG), the spectrum figure and `review report` (one HTML page:
+run info, summary tables, plots of speeds, mesh forces, LSC and TE, a labelled spectrum)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ParameterError
+from .reader import RunLog, to_ns
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_signals(log: RunLog, signals: list[str], png: str | Path | None, t_from=None, t_to=None, title=None):
+    """One axis per unit, every signal over simulation time; saved to ``png`` (or returned as PNG bytes)."""
+    if not signals:
+        raise ParameterError("plot: name at least one signal (INSTANCE.VARIABLE); `review info` lists them")
+    plt = _pyplot()
+    t_ns, cols = log.read(signals, to_ns(t_from), to_ns(t_to))
+    units: dict[str, list[str]] = {}
+    for s in signals:
+        units.setdefault(log.unit(s) or "-", []).append(s)
+    fig, axes = plt.subplots(len(units), 1, figsize=(9, 2.6 * len(units) + 0.6), sharex=True, squeeze=False)
+    for ax, (unit, names) in zip(axes[:, 0], units.items()):
+        for s in names:
+            ax.plot(t_ns / 1e9, cols[s], lw=0.8, label=s)
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel("simulation time [s]")
+    fig.suptitle(title or log.path.name, fontsize=9)
+    fig.tight_layout()
+    return _save(fig, plt, png)
+
+
+def plot_spectrum(result: dict, png: str | Path | None):
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    f, a = result["freq"], result["amplitude"]
+    ax.semilogy(f[1:], np.maximum(a[1:], 1e-30), lw=0.7)
+    for p in result["peaks"]:
+        ax.plot(p["frequency_hz"], p["amplitude"], "rv", ms=4)
+        if p["label"]:
+            ax.annotate(p["label"], (p["frequency_hz"], p["amplitude"]), textcoords="offset points", xytext=(0, 5),
+                        ha="center", fontsize=7)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"amplitude [{result['unit'] or '-'}]")
+    ax.set_title(f"{result['signal']}  ({result['window_s'][0]:g}–{result['window_s'][1]:g} s, "
+                 f"Δf = {result['resolution_hz']:.3g} Hz)", fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    return _save(fig, plt, png)
+
+
+def _save(fig, plt, png):
+    if png is None:
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+        plt.close(fig)
+        return buf.getvalue()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return Path(png)
+
+
+def _img(data: bytes) -> str:
+    return f'<img src="data:image/png;base64,{base64.b64encode(data).decode()}" style="max-width:100%">'
+
+
+def _table(rows: list[tuple[str, str]]) -> str:
+    return "<table>" + "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in rows) + "</table>"
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list):
+        return ", ".join(_fmt(x) for x in v)
+    return str(v)
+
+
+def _flatten(d: dict, prefix: str = "") -> list[tuple[str, str]]:
+    out = []
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out += _flatten(v, key + ".")
+        else:
+            out.append((key, _fmt(v)))
+    return out
+
+
+def report(log: RunLog, out_html: str | Path, t_from=None, t_to=None) -> Path:
+    """One self-contained HTML page (plots embedded as PNG)."""
+    from .spectrum import spectrum
+    from .summary import summarize
+
+    info = log.info()
+    parts = [f"<h1>Run log {html.escape(log.path.name)}</h1>"]
+    if log.truncated:
+        parts.append(f"<p><b>Note:</b> {html.escape(log.note)}</p>")
+    run = log.metadata.get("run", {})
+    system = log.metadata.get("system", {})
+    parts.append("<h2>Run</h2>" + _table([(k, v) for k, v in run.items()] +
+                                         [("system", system.get("name", "")), ("step_ns", system.get("step_ns", "")),
+                                          ("time span [s]", _fmt(info["time_span_s"])),
+                                          ("messages", str(info["messages"]))]))
+    parts.append("<h2>Channels</h2>" + _table([(c["topic"], f"{c['schema']} · {c['messages']} messages")
+                                               for c in info["channels"]]))
+    boxes = log.gearboxes()
+    if boxes:
+        summary = summarize(log, t_from, t_to)
+        per = summary.get("instances", {summary["gearbox"]: summary})
+        for name, s in per.items():
+            keep = {k: s[k] for k in ("lsc", "mesh_force_N", "contact", "power_balance_error", "bearing_force_max_N",
+                                      "transmission_error_m", "rms_acceleration", "transient_discarded_s",
+                                      "duration_analysed_s")}
+            parts.append(f"<h2>Summary: {html.escape(name)}</h2>" + _table(_flatten(keep)))
+            n = boxes[name]["planets"]
+            groups = [
+                [f"{name}.sun.speed", f"{name}.carrier.speed"],
+                [f"{name}.sun_planet[{i}].force" for i in range(1, n + 1)],
+                [f"{name}.ring_planet[{i}].force" for i in range(1, n + 1)],
+                [f"{name}.lsc_cycle"] + [f"{name}.sun_planet[{i}].lsc_cycle" for i in range(1, n + 1)],
+                [f"{name}.te_sun_to_carrier"] + [f"{name}.sun_planet[{i}].te" for i in range(1, n + 1)],
+            ]
+            for g in groups:
+                parts.append(_img(plot_signals(log, g, None, t_from, t_to, title=g[0].split(".", 1)[1])))
+            sp = spectrum(log, f"{name}.sun_planet[1].force", t_from, t_to)
+            parts.append(_img(plot_spectrum(sp, None)))
+            parts.append(_table([(f"{p['frequency_hz']:.2f} Hz", f"{p['amplitude']:.4g} {sp['unit']}  {p['label'] or ''}")
+                                 for p in sp["peaks"]]))
+    else:
+        sigs = log.signals()[:4]
+        if sigs:
+            parts.append(_img(plot_signals(log, sigs, None, t_from, t_to)))
+    parts.append("<h2>Metadata</h2><pre>" + html.escape(json.dumps(log.metadata, indent=1)[:20000]) + "</pre>")
+    style = ("<style>body{font-family:sans-serif;max-width:1000px;margin:auto}table{border-collapse:collapse;"
+             "font-size:12px}th,td{border:1px solid #ccc;padding:2px 6px;text-align:left}th{background:#f4f4f4}</style>")
+    out = Path(out_html)
+    out.write_text(f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(log.path.name)}</title>"
+                   f"{style}</head><body>{''.join(parts)}</body></html>")
+    return out

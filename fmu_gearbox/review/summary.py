@@ -1,0 +1,218 @@
+"""`review summary`: the statistics of `fmu-gearbox simulate --json` (physics/dynamics/results.py),
+computed from a run log's PlanetaryGearbox outputs at the communication points.
+
+Same keys as RunResult.summary() where the FMU outputs allow:
+
+* ``lsc`` -- physics.md section 7 per mesh cycle k and planet i from the per-step maxima
+  ``<mesh>[i].force_max_step`` (each covers the communication step ending at its sample; a step
+  is counted in the mesh cycle its end falls in).  Mesh cycles are counted on the sun mesh clock
+  Z_s (theta_s - theta_c) / 2 pi from the logged angles, as the simulator does; only complete
+  cycles enter.  ``fmu_lsc_cycle_max`` is the largest of the FMU's own ``lsc_cycle`` output.
+* ``mesh_force_N`` / ``back_side_force_N`` -- mean, max, peak-to-peak of ``force`` /
+  ``back_force`` per planet (values at the communication points).
+* ``contact`` -- fractions of (sample, mesh) pairs with contact code 0 (separation), 2 (back side
+  only), 3 (wedged), read from ``<mesh>[i].contact``.
+* ``transmission_error_m`` -- peak-to-peak of ``<mesh>[i].te`` and of ``te_sun_to_carrier``.
+* ``bearing_force_max_N`` -- ``planet``: largest |(bearing_radial, bearing_tangential)| per planet
+  (the central members' bearing forces are not FMU outputs).
+* ``rms_acceleration`` -- per member: angular [rad/s^2] from the speed outputs' differences,
+  translational [m/s^2] from second differences of the carrier-frame displacements (x, y;
+  planets zeta, eta); an FMU has no acceleration outputs.
+* ``power`` / ``power_balance_error`` -- shaft work per member from the port torques and member
+  speeds (torque port: the applied torque ``<m>.torque``; speed/fixed port: minus the coupling's
+  torque on the connected body), integrated by the trapezoidal rule.  The gearbox FMU does not
+  output its dissipated and stored energy, so ``power_balance_error`` here is the shaft-work
+  imbalance (W_in - |W_out|) / W_in = losses + change of stored energy + error.
+* ``transient_discarded_s`` -- with no ``t_from``: 20 nominal mesh periods (at most half the
+  window), as `simulate`; with ``t_from`` given: 0 (the window is what the user chose).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import GearboxError, ParameterError
+from .reader import RunLog, to_ns
+
+MESHES = ("sun_planet", "ring_planet")
+MEMBERS = ("carrier", "ring", "sun")
+_trapz = getattr(np, "trapezoid", None) or np.trapz
+
+
+def _stats(f: np.ndarray) -> dict:
+    return {"mean": f.mean(axis=0).tolist(), "max": f.max(axis=0).tolist(),
+            "peak_to_peak": (f.max(axis=0) - f.min(axis=0)).tolist()}
+
+
+def load_sharing(peaks_per_step: np.ndarray, cycle: np.ndarray) -> dict:
+    """physics.md section 7 from per-step maxima (steps x planets) and each step's cycle index."""
+    n = peaks_per_step.shape[1]
+    if len(cycle) == 0:
+        return {"per_planet": [float("nan")] * n, "cycles": 0}
+    order = np.argsort(cycle, kind="stable")
+    c, f = cycle[order], peaks_per_step[order]
+    starts = np.flatnonzero(np.r_[True, c[1:] != c[:-1]])
+    peak = np.maximum.reduceat(f, starts, axis=0)           # per cycle and planet
+    total = peak.sum(axis=1)
+    peak, total = peak[total > 0.0], total[total > 0.0]
+    if not len(peak):
+        return {"per_planet": [float("nan")] * n, "cycles": 0}
+    per_cycle = n * peak / total[:, None]
+    return {"per_planet": (np.max(np.abs(per_cycle - 1.0), axis=0) + 1.0).tolist(), "cycles": len(per_cycle)}
+
+
+def mesh_cycles(theta_s: np.ndarray, theta_c: np.ndarray, z_s: int) -> tuple[np.ndarray, np.ndarray]:
+    """(cycle index per sample, mask of samples in complete cycles) from the sun mesh clock."""
+    clock = z_s * (theta_s - theta_c) / (2 * math.pi)
+    direction = np.sign(clock[-1] - clock[0]) if len(clock) > 1 else 1.0
+    cyc = np.floor(clock * (direction or 1.0)).astype(np.int64)
+    complete = (cyc > cyc.min()) & (cyc < cyc.max()) if len(cyc) else np.zeros(0, dtype=bool)
+    return cyc, complete
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+def summarize_gearbox(log: RunLog, instance: str, info: dict, t_from_ns=None, t_to_ns=None) -> dict:
+    n = int(info["planets"])
+    t_ns, v = log.read_instance(instance, t_from_ns, t_to_ns)
+    if len(t_ns) < 3:
+        raise ParameterError(f"{log.path}: {instance}: {len(t_ns)} samples in the window "
+                             f"[{_s(t_from_ns)}, {_s(t_to_ns)}] s; a summary needs at least 3")
+    t = t_ns / 1e9
+    duration = float(t[-1] - t[0])
+    f_m = info.get("kinematics", {}).get("frequencies_hz", {}).get("mesh")
+    if t_from_ns is None and f_m:
+        discard = min(20.0 / f_m, 0.5 * duration)
+    else:
+        discard = 0.0
+    keep = t >= t[0] + discard - 1e-12
+    t, t_ns = t[keep], t_ns[keep]
+    v = {k: a[keep] for k, a in v.items()}
+
+    def planets(fmt):
+        return np.stack([v[fmt.format(i)] for i in range(1, n + 1)], axis=1)
+
+    z_s = int(info.get("teeth", {}).get("sun", 0))
+    if not z_s:
+        raise GearboxError(f"{log.path}: {instance}: the tooth counts are not stored (no gearset.toml in the FMU); "
+                           f"mesh cycles cannot be counted")
+    cyc, complete = mesh_cycles(v["sun.angle"], v["carrier.angle"], z_s)
+    lsc = {}
+    for mesh in MESHES:
+        lsc[mesh] = load_sharing(planets(mesh + "[{}].force_max_step")[complete], cyc[complete])
+    overall = max(max(lsc["sun_planet"]["per_planet"]), max(lsc["ring_planet"]["per_planet"]))
+
+    codes = np.concatenate([planets(m + "[{}].contact") for m in MESHES], axis=1).astype(int)
+    total = codes.size
+    contact = {"separation_fraction": float(np.sum(codes == 0) / total),
+               "back_side_fraction": float(np.sum(codes == 2) / total),
+               "wedging_fraction": float(np.sum(codes == 3) / total), "samples": int(total)}
+
+    bearing = np.hypot(planets("planet[{}].bearing_radial"), planets("planet[{}].bearing_tangential"))
+    dt = np.diff(t)
+    acc = {}
+    for m in MEMBERS:
+        entry = {}
+        if f"{m}.speed" in v and len(dt):
+            entry["angular_rad_s2"] = _rms(np.diff(v[f"{m}.speed"]) / dt)
+        if f"{m}.x" in v and len(dt) > 1:
+            entry["translational_m_s2"] = _rms(np.hypot(_d2(v[f"{m}.x"], t), _d2(v[f"{m}.y"], t)))
+        acc[m] = entry
+    acc["planet"] = {"translational_m_s2": [
+        _rms(np.hypot(_d2(v[f"planet[{i}].zeta"], t), _d2(v[f"planet[{i}].eta"], t))) for i in range(1, n + 1)]}
+
+    power = _power(v, t, info.get("causality", {}))
+    out = {
+        "lsc": {"sun_planet": lsc["sun_planet"]["per_planet"], "ring_planet": lsc["ring_planet"]["per_planet"],
+                "overall": overall, "mesh_cycles": lsc["sun_planet"]["cycles"],
+                "fmu_lsc_cycle_max": float(np.max(v["lsc_cycle"])) if "lsc_cycle" in v else None},
+        "mesh_force_N": {m: _stats(planets(m + "[{}].force")) for m in MESHES},
+        "back_side_force_N": {m: _stats(planets(m + "[{}].back_force")) for m in MESHES},
+        "contact": contact,
+        "power_balance_error": power["power_balance_error"],
+        "bearing_force_max_N": {"planet": bearing.max(axis=0).tolist()},
+        "transmission_error_m": {
+            "sun_planet_peak_to_peak": np.ptp(planets("sun_planet[{}].te"), axis=0).tolist(),
+            "ring_planet_peak_to_peak": np.ptp(planets("ring_planet[{}].te"), axis=0).tolist(),
+            "sun_to_carrier_peak_to_peak": float(np.ptp(v["te_sun_to_carrier"]))},
+        "rms_acceleration": acc,
+        "power": power,
+        "transient_discarded_s": discard,
+        "duration_analysed_s": float(t[-1] - t[0]),
+        "window_s": [float(t[0]), float(t[-1])],
+        "samples": int(len(t)),
+    }
+    return out
+
+
+def _d2(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Second derivative by central differences on a (possibly non-uniform) grid."""
+    if len(x) < 3:
+        return np.zeros(0)
+    h1, h2 = t[1:-1] - t[:-2], t[2:] - t[1:-1]
+    return 2.0 * (h1 * x[2:] - (h1 + h2) * x[1:-1] + h2 * x[:-2]) / (h1 * h2 * (h1 + h2))
+
+
+def _power(v: dict, t: np.ndarray, causality: dict) -> dict:
+    work = {}
+    for m in MEMBERS:
+        if f"{m}.torque" not in v or f"{m}.speed" not in v:
+            continue
+        torque_on_member = v[f"{m}.torque"] if causality.get(m) == "torque" else -v[f"{m}.torque"]
+        work[m] = float(_trapz(torque_on_member * v[f"{m}.speed"], t))
+    w_in = sum(w for w in work.values() if w > 0)
+    w_out = sum(w for w in work.values() if w < 0)
+    err = (w_in + w_out) / w_in if w_in > 0 else float("nan")
+    duration = float(t[-1] - t[0])
+    return {"input_work_J": w_in, "output_work_J": w_out, "member_work_J": work,
+            "mean_input_power_W": w_in / duration if duration > 0 else float("nan"),
+            "power_balance_error": err,
+            "note": "shaft work only: the FMU does not output its dissipated or stored energy"}
+
+
+def _s(t_ns):
+    return "start" if t_ns is None else f"{t_ns / 1e9:g}"
+
+
+def summarize(log: RunLog, t_from: float | None = None, t_to: float | None = None) -> dict:
+    """Summary of every gearbox instance of a run log over [t_from, t_to] s (None: whole run).
+
+    Top-level keys: the first gearbox's summary; with several gearboxes each is under
+    ``instances``; ``run`` says which file, system and window; ``note`` is set for a truncated file."""
+    boxes = log.gearboxes()
+    if not boxes:
+        raise GearboxError(f"{log.path}: no PlanetaryGearbox instance in this log (instances: "
+                           f"{', '.join(log.instances()) or 'none'})")
+    if t_from is not None and t_to is not None and t_to <= t_from:
+        raise ParameterError(f"--from {t_from} / --to {t_to}: the window must end after it starts")
+    a, b = to_ns(t_from), to_ns(t_to)
+    per = {name: summarize_gearbox(log, name, info, a, b) for name, info in boxes.items()}
+    first = next(iter(per))
+    out = dict(per[first])
+    out["gearbox"] = first
+    if len(per) > 1:
+        out["instances"] = per
+    system = log.metadata.get("system", {})
+    out["run"] = {"file": str(log.path), "system": system.get("name"), "step_ns": _int(system.get("step_ns")),
+                  "sample_period_ns": _int(system.get("sample_period_ns"))}
+    if log.truncated:
+        out["note"] = log.note
+    return out
+
+
+def _int(s):
+    try:
+        return int(s)
+    except (TypeError, ValueError):
+        return None
+
+
+def summarize_file(path: str | Path, t_from: float | None = None, t_to: float | None = None) -> dict:
+    """:func:`summarize` of the run log at ``path`` (seconds; None = from the start / to the end)."""
+    with RunLog(path) as log:
+        return summarize(log, t_from, t_to)

@@ -1,0 +1,87 @@
+"""What the logger stores about each PlanetaryGearbox instance: its gear-set file (carried in the
+FMU as ``resources/gearset.toml``, fmu/gearbox.py), the port causalities and operating point from
+the instance's parameters, and the nominal kinematics (physics.kinematics) that `review spectrum`
+and `review summary` need: mesh, carrier and shaft frequencies, tooth counts, planet angles."""
+
+from __future__ import annotations
+
+import math
+import zipfile
+from pathlib import Path
+
+GEARSET_RESOURCE = "resources/gearset.toml"
+PORTS = ("sun", "ring", "carrier")
+
+
+def fmu_file(path: str | Path, member: str) -> bytes | None:
+    """A file inside an FMU archive, or None."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            return z.read(member) if member in z.namelist() else None
+    except (OSError, zipfile.BadZipFile):
+        return None
+
+
+def is_gearbox(md) -> bool:
+    names = {v.name for v in md.modelVariables}
+    return {"sun_planet[1].force_max_step", "carrier.angle", "sun.angle", "mesh_frequency"} <= names
+
+
+def _start(md, parameters: dict, name: str):
+    if name in parameters:
+        return parameters[name]
+    for v in md.modelVariables:
+        if v.name == name:
+            return v.start
+    return None
+
+
+def gearbox_info(md, fmu_path: str | Path, parameters: dict) -> dict:
+    """JSON-ready description of one gearbox instance (kinematics at its nominal operating point).
+
+    Missing pieces (an FMU without the gear-set resource) leave ``kinematics`` out; review then
+    falls back to the tooth counts it cannot know and says so."""
+    n = sum(1 for v in md.modelVariables if v.name.startswith("sun_planet[") and v.name.endswith("].force"))
+    causality = {p: str(_start(md, parameters, f"{p}.causality") or "") for p in PORTS}
+    info: dict = {"planets": n, "causality": causality,
+                  "nominal": {"input_member": str(_start(md, parameters, "nominal.input_member") or "sun"),
+                              "speed_rpm": float(_start(md, parameters, "nominal.speed_rpm") or 0.0),
+                              "output_torque_Nm": float(_start(md, parameters, "nominal.output_torque_Nm") or 0.0)}}
+    text = fmu_file(fmu_path, GEARSET_RESOURCE)
+    if text is None:
+        info["note"] = f"{Path(fmu_path).name}: no {GEARSET_RESOURCE}; kinematics not stored"
+        return info
+    from ..physics.kinematics import operating_point
+    from ..physics.params import load_gearset, read_toml_text
+
+    gs = load_gearset(read_toml_text(text.decode(), f"{Path(fmu_path).name}:{GEARSET_RESOURCE}"))
+    fixed = [p for p, c in causality.items() if c == "fixed"]
+    fixed_member = fixed[0] if len(fixed) == 1 else gs.params.fixed_member
+    info.update({"gearset": gs.name, "teeth": gs.teeth, "planets": gs.planets,
+                 "planet_angles_rad": list(gs.planet_angles_rad), "carrier_radius_m": gs.carrier_radius_m,
+                 "pitch_radius_m": dict(gs.geometry.pitch_radius_m), "fixed_member": fixed_member,
+                 "face_width_m": _face_widths(gs)})
+    nom = info["nominal"]
+    if nom["speed_rpm"] and nom["input_member"] != fixed_member:
+        k = operating_point(gs, nom["input_member"], nom["speed_rpm"], fixed_member)
+        info["kinematics"] = k.to_json()
+    return info
+
+
+def _face_widths(gs) -> dict:
+    """Face widths [m] for drawing: as in the file, else the file format's default of 10 modules."""
+    given = gs.params.face_width_mm
+    if given:
+        return {m: float(given[m]) * 1e-3 for m in ("sun", "planet", "ring")}
+    return {m: 10.0 * gs.geometry.transverse_module_m for m in ("sun", "planet", "ring")}
+
+
+def frequencies_from_speeds(teeth: dict, speeds_rad_s: dict) -> dict:
+    """Mesh, shaft and relative frequencies [Hz] from mean member speeds (sun, ring, carrier)."""
+    w = speeds_rad_s
+    hz = lambda v: abs(v) / (2 * math.pi)  # noqa: E731
+    planet_rel = -teeth["sun"] * (w["sun"] - w["carrier"]) / teeth["planet"]
+    return {"mesh": teeth["sun"] * hz(w["sun"] - w["carrier"]), "carrier": hz(w["carrier"]), "sun": hz(w["sun"]),
+            "ring": hz(w["ring"]), "sun_relative_to_carrier": hz(w["sun"] - w["carrier"]),
+            "ring_relative_to_carrier": hz(w["ring"] - w["carrier"]),
+            "planet_relative_to_carrier": hz(planet_rel)}
