@@ -1,0 +1,64 @@
+"""Run a parameter sweep or Monte-Carlo study of a system on Dask (spec format: docs/sweeps.md).
+
+The spec (TOML) names a system, the values to sweep (grid: lists or ranges, full-factorial or
+zipped; random draws with a seed), the metrics to collect (dotted paths into each run's summary,
+e.g. lsc.overall, lsc.sun_planet[2], run.wall_time_s) and how to run.  Every run is a fresh
+process started from a Dask task: on a LocalCluster with one worker per core by default, or on
+an existing cluster with --scheduler.  Each finished run is appended to OUT/results.parquet (or
+.csv) at once; failed runs are retried and then recorded with their error.  At the end: a
+summary table (printed, and OUT/summary.txt) and one plot per metric (OUT/plots/*.png).
+Ctrl-C stops the sweep (exit 130); --resume then runs only the missing points.
+Exit status: 0 all runs ok, 1 some runs failed, 2 a bad spec or argument, 130 interrupted.
+
+    fmu-gearbox sweep systems/sweeps/lsc_vs_loop_rate.toml
+    fmu-gearbox sweep systems/sweeps/lsc_vs_loop_rate.toml --reduced --workers 2
+    fmu-gearbox sweep SPEC.toml --scheduler tcp://10.0.0.5:8786 --out /shared/sweeps/loop --resume
+"""
+
+from __future__ import annotations
+
+import signal
+
+from ..errors import ParameterError
+
+
+def add_arguments(p) -> None:
+    p.add_argument("spec", metavar="SPEC.toml", help="sweep specification (TOML)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="LocalCluster worker processes [default: one per core]")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on an existing Dask cluster instead of a LocalCluster")
+    p.add_argument("--out", metavar="DIR", help="output folder [default: sweeps/<spec name>[-reduced]]")
+    p.add_argument("--resume", action="store_true", help="skip the points that already have an ok row in DIR")
+    p.add_argument("--overwrite", action="store_true", help="discard the results already in DIR")
+    p.add_argument("--reduced", action="store_true",
+                   help="the spec's reduced version (for CI): fewer values per variable, fewer samples, shorter runs")
+    p.add_argument("--no-plots", action="store_true", help="write no PNG plots")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _sigterm(_signum, _frame):
+    raise KeyboardInterrupt
+
+
+def run(args) -> int:
+    from ..sweep import load_spec, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError("--workers: must be >= 1")
+    if args.resume and args.overwrite:
+        raise ParameterError("--resume and --overwrite exclude each other")
+    spec = load_spec(args.spec)
+    previous = signal.signal(signal.SIGTERM, _sigterm)
+    try:
+        outcome = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                            overwrite=args.overwrite, reduced=args.reduced, progress=not args.quiet,
+                            plot=not args.no_plots)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    print(outcome.summary)
+    for path in outcome.plots:
+        print(f"plot: {path}")
+    if outcome.interrupted:
+        return 130
+    return 1 if outcome.failed else 0

@@ -1,0 +1,316 @@
+"""Running a sweep on dask.distributed: points -> tasks -> one child process per run -> table.
+
+``run_sweep(spec, out_dir, ...)``:
+
+1. expands the spec into points with stable run ids; with ``resume`` the points whose last row in
+   the table is ``ok`` are skipped (failed ones run again), without it an existing table is an
+   error (``overwrite`` starts over);
+2. checks, before anything runs, that the system exists, builds its missing FMUs once (so the
+   runs do not race to build them), and that the set names and signal outputs exist;
+3. submits one task per point to a LocalCluster (one worker process per core,
+   ``threads_per_worker=1``) or to the scheduler at ``scheduler`` (``tcp://HOST:PORT``); each task
+   (:func:`execute`) calls the run function -- by default :func:`.child.run_in_child`, a fresh
+   process per run -- retries crashes and simulation errors ``spec.retries`` times (user errors
+   and timeouts are not retried), looks the metrics up and returns a record; failures are records
+   too, never dropped.  A run that kills its worker process is rescheduled by Dask up to
+   ``spec.retries`` times (``distributed.scheduler.allowed-failures``) and then recorded as
+   ``worker_killed``;
+4. appends each record to the table as it arrives (tqdm progress bar), and at the end writes the
+   summary (``summary.txt``) and the plots (``plots/*.png``).
+
+The run function is injectable (``run_fn(job) -> summary dict``, picklable, raising on failure)
+so the machinery is tested without FMUs.  Statuses: ok, error, crashed, timeout, worker_killed.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shutil
+import signal
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import ParameterError
+from .spec import Point, SweepSpec
+
+META = ("run_id", "index", "status", "error", "attempts", "task_s", "worker", "sets")
+STATUSES = ("ok", "error", "crashed", "timeout", "worker_killed")
+
+
+@dataclass
+class SweepOutcome:
+    out_dir: Path
+    table: Path
+    points: list
+    rows: list                     # the last row of each point, in point order (None: not run)
+    ran: int = 0
+    skipped: int = 0
+    interrupted: bool = False
+    elapsed_s: float = 0.0
+    plots: list = field(default_factory=list)
+    summary: str = ""
+
+    @property
+    def failed(self) -> list:
+        return [r for r in self.rows if r is not None and r["status"] != "ok"]
+
+    @property
+    def missing(self) -> list:
+        return [p for p, r in zip(self.points, self.rows) if r is None]
+
+
+# -- the task --------------------------------------------------------------------------------------
+def _worker_name() -> str:
+    try:
+        from distributed import get_worker
+        return get_worker().address
+    except Exception:  # noqa: BLE001 - not on a dask worker
+        return f"pid {os.getpid()}"
+
+
+def execute(job: dict, run_fn, retries: int, metric_paths: list) -> dict:
+    """One point on a worker: run (with retries), extract metrics; always returns a record."""
+    from .child import RunFailure, test_hook
+    from .metrics import MetricError, extract
+
+    if test_hook(job.get("sets", {})) == "worker":
+        os.kill(os.getpid(), signal.SIGKILL)
+    attempts, errors = 0, []
+    t0 = time.perf_counter()
+    while True:
+        attempts += 1
+        try:
+            summary = run_fn(job)
+            metrics = extract(summary, metric_paths)
+            return {"status": "ok", "error": None, "attempts": attempts, "task_s": time.perf_counter() - t0,
+                    "worker": _worker_name(), "metrics": metrics}
+        except MetricError as exc:
+            status, message, retryable = "error", f"MetricError: {exc}", False
+        except RunFailure as exc:
+            status, message, retryable = exc.status, exc.message, exc.retryable
+        except Exception as exc:  # noqa: BLE001 - an injected run function may raise anything
+            status, message = "error", f"{type(exc).__name__}: {exc}"
+            retryable = not isinstance(exc, ParameterError)
+        errors.append(message)
+        if not retryable or attempts > retries:
+            if len(errors) > 1 and len(set(errors)) > 1:
+                message = " | ".join(f"attempt {i}: {e}" for i, e in enumerate(errors, 1))
+            return {"status": status, "error": message, "attempts": attempts, "task_s": time.perf_counter() - t0,
+                    "worker": _worker_name(), "metrics": {}}
+
+
+# -- preparation -----------------------------------------------------------------------------------
+def metric_paths(spec: SweepSpec) -> list[str]:
+    return list(spec.metrics) + [f"signals.{s.name}" for s in spec.signals]
+
+
+def needs_review(spec: SweepSpec) -> bool:
+    return any(not (m.startswith("run.") or m == "run" or m.startswith("signals.")) for m in spec.metrics)
+
+
+def make_job(spec: SweepSpec, point: Point, out_dir: Path, reduced: bool) -> dict:
+    exp = spec.experiment(reduced)
+    return {"run_id": point.run_id, "system": str(spec.system_path), "scenario": exp["scenario"],
+            "stop_time_s": exp["stop_time_s"], "step_s": exp["step_s"], "algorithm": exp["algorithm"],
+            "sets": point.sets, "signals": [s.__dict__ for s in spec.signals],
+            "want_log": needs_review(spec) or spec.keep_logs,
+            "log": str((out_dir / "logs" / f"{point.run_id}.mcap").resolve()) if spec.keep_logs else None,
+            "timeout_s": spec.timeout_s}
+
+
+def check_system(spec: SweepSpec, points: list[Point]) -> None:
+    """Before any run: build the system's missing FMUs once, check set names and types (first
+    point) and the signals' outputs.  Raises ParameterError naming the spec key."""
+    from fmpy import read_model_description
+
+    from ..cosim import ssp
+    from ..cosim.run import apply_sets, build_missing
+
+    where = str(spec.path or spec.name)
+    base = spec.system_path if spec.system_path.is_dir() else spec.system_path.parent
+    desc = ssp.read_ssd(spec.system_path)
+    build_missing(desc, base, quiet=False)
+    try:
+        apply_sets(desc, base, points[0].sets)
+    except ParameterError as exc:
+        raise ParameterError([f"{where}: {p.replace('--set ', '')}" for p in exc.problems]) from None
+    comps = {c.name: c for c in desc.components}
+    problems = []
+    for s in spec.signals:
+        inst, var = s.variable.split(".", 1)
+        if inst not in comps:
+            problems.append(f"{where}: [signals] {s.name!r}: no component {inst!r}; components: {', '.join(comps)}")
+            continue
+        md = read_model_description(str(ssp.fmu_path(comps[inst], base)))
+        outputs = {v.name for v in md.modelVariables if v.causality == "output"}
+        if var not in outputs:
+            import difflib
+            close = difflib.get_close_matches(var, sorted(outputs), n=1)
+            problems.append(f"{where}: [signals] {s.name!r}: {inst} has no output {var!r}"
+                            + (f" (did you mean {close[0]!r}?)" if close else ""))
+    if problems:
+        raise ParameterError(problems)
+
+
+def cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+class _Cluster:
+    """A Dask client: given, connected to ``scheduler``, or on a new LocalCluster."""
+
+    def __init__(self, client=None, scheduler: str | None = None, workers: int | None = None,
+                 allowed_failures: int = 1):
+        self.own_cluster = self.own_client = None
+        if client is not None:
+            self.client = client
+            return
+        from distributed import Client
+
+        if scheduler:
+            try:
+                self.client = self.own_client = Client(scheduler, timeout="20s")
+            except OSError as exc:
+                raise ParameterError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+            return
+        import dask
+        from distributed import LocalCluster
+
+        with dask.config.set({"distributed.scheduler.allowed-failures": allowed_failures}):
+            self.own_cluster = LocalCluster(n_workers=workers or cores(), threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = self.own_client = Client(self.own_cluster)
+
+    def close(self) -> None:
+        for obj in (self.own_client, self.own_cluster):
+            if obj is not None:
+                try:
+                    obj.close()
+                except Exception:  # noqa: BLE001 - closing after an interrupt may race
+                    pass
+
+
+# -- the sweep -------------------------------------------------------------------------------------
+def default_out_dir(spec: SweepSpec, reduced: bool) -> Path:
+    return Path("sweeps") / (spec.name + ("-reduced" if reduced else ""))
+
+
+def make_row(point: Point, record: dict) -> dict:
+    row = {"run_id": point.run_id, "index": point.index}
+    row.update(point.values)
+    row.update({k: record[k] for k in ("status", "error", "attempts", "task_s", "worker")})
+    row["sets"] = json.dumps(point.sets, sort_keys=True)
+    row.update(record.get("metrics", {}))
+    return row
+
+
+def run_sweep(spec: SweepSpec, out_dir: str | Path | None = None, *, workers: int | None = None,
+              scheduler: str | None = None, resume: bool = False, overwrite: bool = False,
+              reduced: bool = False, run_fn=None, client=None, progress: bool = True,
+              plot: bool = True, echo=None) -> SweepOutcome:
+    """Run (or resume) a sweep; see the module docstring.  ``echo``: where messages go
+    (default: stderr)."""
+    from .report import make_plots, summary_text
+    from .table import ResultTable
+
+    say = echo or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    out_dir = Path(out_dir) if out_dir is not None else default_out_dir(spec, reduced)
+    points = spec.points(reduced)
+    table = ResultTable(out_dir, spec.table)
+    if table.exists() and not resume:
+        if not overwrite:
+            raise ParameterError(f"{out_dir}: holds the results of an earlier sweep ({table.path.name}); "
+                                 f"give --resume to run only the missing points, or another --out")
+        table.clear()
+    done = table.finished_ids() if resume else set()
+    todo, seen = [], set()
+    for p in points:
+        if p.run_id not in done and p.run_id not in seen:
+            todo.append(p)
+            seen.add(p.run_id)
+    skipped = len({p.run_id for p in points} & done)
+    if run_fn is None:
+        from .child import run_in_child
+        run_fn = run_in_child
+        if todo:
+            check_system(spec, todo)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if spec.keep_logs:
+        (out_dir / "logs").mkdir(exist_ok=True)
+    if spec.path is not None and spec.path.resolve() != (out_dir / "spec.toml").resolve():
+        shutil.copyfile(spec.path, out_dir / "spec.toml")
+    (out_dir / "points.json").write_text(json.dumps(
+        [{"index": p.index, "run_id": p.run_id, "values": p.values, "sets": p.sets} for p in points], indent=1))
+    if resume:
+        say(f"{spec.name}: {skipped} of {len(points)} points already done, {len(todo)} to run")
+
+    t0 = time.perf_counter()
+    ran, interrupted = 0, False
+    if todo:
+        cluster = _Cluster(client, scheduler, workers, allowed_failures=spec.retries)
+        try:
+            ran, interrupted = _submit_and_collect(cluster.client, spec, todo, out_dir, reduced, run_fn,
+                                                   table, progress)
+        finally:
+            cluster.close()
+            table.close()
+    elapsed = time.perf_counter() - t0
+
+    latest = table.latest()
+    rows = [latest.get(p.run_id) for p in points]
+    outcome = SweepOutcome(out_dir, table.path, points, rows, ran, skipped, interrupted, elapsed)
+    outcome.summary = summary_text(spec, outcome, reduced)
+    (out_dir / "summary.txt").write_text(outcome.summary + "\n")
+    if plot:
+        outcome.plots = make_plots(spec, outcome, out_dir / "plots")
+    return outcome
+
+
+def _submit_and_collect(client, spec, todo, out_dir, reduced, run_fn, table, progress) -> tuple[int, bool]:
+    from distributed import as_completed
+    from tqdm import tqdm
+
+    paths = metric_paths(spec)
+    futures = {}
+    for p in todo:
+        fut = client.submit(execute, make_job(spec, p, out_dir, reduced), run_fn, spec.retries, paths,
+                            key=f"sweep-{spec.name}-{p.run_id}-{time.time_ns()}", pure=False)
+        futures[fut] = p
+    counts = dict.fromkeys(STATUSES, 0)
+    ran = 0
+    bar = tqdm(total=len(todo), desc=spec.name, unit="run", file=sys.stderr, disable=not progress,
+               mininterval=0.5, dynamic_ncols=True)
+    try:
+        for fut in as_completed(futures):
+            point = futures[fut]
+            if fut.status == "error":
+                exc = fut.exception()
+                if type(exc).__name__ == "KilledWorker":
+                    record = {"status": "worker_killed", "error": f"KilledWorker: the run killed its Dask worker "
+                              f"process {spec.retries + 1} time(s) (native crash or out of memory): {exc}",
+                              "attempts": spec.retries + 1, "task_s": None, "worker": None}
+                else:
+                    record = {"status": "error", "error": f"{type(exc).__name__}: {exc}", "attempts": 1,
+                              "task_s": None, "worker": None}
+            elif fut.status == "cancelled":
+                continue
+            else:
+                record = fut.result()
+            table.append(make_row(point, record))
+            ran += 1
+            counts[record["status"]] += 1
+            bar.set_postfix_str(", ".join(f"{k} {v}" for k, v in counts.items() if v), refresh=False)
+            bar.update(1)
+    except KeyboardInterrupt:
+        client.cancel(list(futures))
+        bar.close()
+        return ran, True
+    bar.close()
+    return ran, False

@@ -1,0 +1,634 @@
+"""Sweep specifications: the TOML format, its validation, and the points it expands to.
+
+A spec is data only (no Dask, no FMU).  ``load_spec(path)`` reads and validates a file and
+reports every problem at once as a ParameterError whose lines name the file, table and key;
+``spec.points(reduced=False)`` expands it into :class:`Point` records, each with a stable
+``run_id`` computed from what defines the run (system, scenario, experiment, the values set),
+so a resumed sweep recognises the runs it already has.
+
+Format (full reference and an example: docs/sweeps.md)::
+
+    name = "lsc_vs_loop_rate"             # optional; default: the file's stem
+    description = "..."                   # optional
+    system = "helicopter_loop"            # a name under systems/ or a path (relative to this file)
+    scenario = "load_step.toml"           # optional scenario file (relative to this file)
+    stop_time_s = 0.05                    # optional: else the scenario's / system's
+    step_s = 1e-4                         # optional communication step
+    algorithm = "jacobi"                  # optional
+    metrics = ["lsc.overall", "run.wall_time_s"]   # dotted paths into each run's summary
+
+    [fixed]                               # set in every run
+    "maneuver.radius_m" = 10.0
+
+    [grid]                                # swept values; mode "product" (default) or "zip"
+    mode = "product"
+    "maneuver.rate_rad_s" = { start = 0.0, stop = 12.0, step = 0.5 }   # stop included
+    # = [0, 3, 6]  |  { values = [...] }  |  { start, stop, num [, scale = "log"] }
+
+    [random]                              # Monte-Carlo draws, deterministic per sample index
+    seed = 2022
+    samples = 200
+    "gearbox.errors.planet_pin.tangential_um[1]" = { distribution = "normal", mean = 0.0, std = 10.0 }
+
+    [targets.load_torque_Nm]              # a swept name that sets several parameters:
+    "gearbox.nominal.output_torque_Nm" = 1.0                 # value * 1.0
+    "rotor.profile_coefficient_Nms2_per_rad2" = 2.706e-5     # value * 2.706e-5
+    "gearbox.carrier.torque_in" = { scale = -1.0, offset = 0.0, power = 1.0 }  # scale * value**power + offset
+
+    [signals]                             # statistics of FMU outputs, computed inside each run
+    lsc_cycle = { variable = "gearbox.lsc_cycle", stat = "mean", after_s = 0.02 }
+
+    [run]
+    retries = 1                           # extra attempts after a crash or a simulation error
+    timeout_s = 600                       # per attempt
+    keep_logs = false                     # keep each run's MCAP under OUT/logs/
+    table = "parquet"                     # or "csv"
+
+    [reduced]                             # what --reduced runs (CI): all optional
+    values_per_variable = 3               # grid values kept per variable (evenly, ends included)
+    samples = 4
+    stop_time_s = 0.02
+    [reduced.grid]                        # or explicit values per variable
+    "maneuver.rate_rad_s" = [0.0, 6.0, 12.0]
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import itertools
+import json
+import math
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import ParameterError
+
+try:  # Python >= 3.11
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover
+    import tomli as tomllib
+
+TOP_KEYS = ("name", "description", "system", "scenario", "stop_time_s", "step_s", "algorithm", "metrics",
+            "fixed", "grid", "random", "targets", "signals", "run", "reduced")
+RUN_KEYS = ("retries", "timeout_s", "keep_logs", "table")
+REDUCED_KEYS = ("values_per_variable", "samples", "stop_time_s", "grid")
+RANGE_KEYS = ("start", "stop", "step", "num", "scale", "values")
+TARGET_KEYS = ("scale", "offset", "power")
+SIGNAL_KEYS = ("variable", "stat", "after_s")
+STATS = ("mean", "rms", "std", "min", "max", "ptp", "last", "absmax")
+TABLES = ("parquet", "csv")
+ALGORITHMS = ("jacobi", "gauss_seidel")
+DISTRIBUTIONS = {
+    "uniform": ("low", "high"),
+    "normal": ("mean", "std"),
+    "lognormal": ("mean", "sigma"),
+    "choice": ("values",),
+    "integers": ("low", "high"),
+}
+DEFAULT_REDUCED_VALUES = 3
+DEFAULT_REDUCED_SAMPLES = 4
+DEFAULT_REDUCED_STOP_S = 0.02
+
+
+@dataclass(frozen=True)
+class Term:
+    """One parameter a target sets: ``scale * value ** power + offset``."""
+    parameter: str
+    scale: float = 1.0
+    offset: float = 0.0
+    power: float = 1.0
+
+    def apply(self, value: float) -> float:
+        x = float(value)
+        return self.scale * (x if self.power == 1.0 else x ** self.power) + self.offset
+
+
+@dataclass(frozen=True)
+class Distribution:
+    kind: str
+    args: dict
+
+    def draw(self, rng):
+        a = self.args
+        if self.kind == "uniform":
+            return float(rng.uniform(a["low"], a["high"]))
+        if self.kind == "normal":
+            return float(rng.normal(a["mean"], a["std"]))
+        if self.kind == "lognormal":
+            return float(rng.lognormal(a["mean"], a["sigma"]))
+        if self.kind == "integers":
+            return int(rng.integers(a["low"], a["high"], endpoint=True))
+        values = a["values"]
+        return values[int(rng.integers(0, len(values)))]
+
+
+@dataclass(frozen=True)
+class Signal:
+    """A statistic of one FMU output over the run, from ``after_s`` on (computed in the run)."""
+    name: str
+    variable: str          # instance.variable
+    stat: str
+    after_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Point:
+    """One run of the sweep: the swept values (grid, targets, draws by name) and what is set."""
+    index: int
+    values: dict
+    sets: dict
+    run_id: str
+
+
+@dataclass
+class SweepSpec:
+    name: str
+    system: str                        # as written (names the run, enters the run ids)
+    system_path: Path                  # resolved
+    path: Path | None = None
+    description: str = ""
+    scenario: Path | None = None
+    stop_time_s: float | None = None
+    step_s: float | None = None
+    algorithm: str | None = None
+    metrics: list = field(default_factory=list)
+    fixed: dict = field(default_factory=dict)
+    grid: dict = field(default_factory=dict)           # name -> list of values
+    grid_mode: str = "product"
+    random: dict = field(default_factory=dict)         # name -> Distribution
+    seed: int = 0
+    samples: int = 0
+    targets: dict = field(default_factory=dict)        # name -> [Term]
+    signals: list = field(default_factory=list)
+    retries: int = 1
+    timeout_s: float | None = None
+    keep_logs: bool = False
+    table: str = "parquet"
+    reduced_values: int = DEFAULT_REDUCED_VALUES
+    reduced_samples: int = DEFAULT_REDUCED_SAMPLES
+    reduced_stop_time_s: float | None = None
+    reduced_grid: dict = field(default_factory=dict)
+
+    # -- expansion -------------------------------------------------------------------------------
+    @property
+    def swept(self) -> list[str]:
+        """The swept names in table order: grid variables, then random draws."""
+        return list(self.grid) + list(self.random)
+
+    def experiment(self, reduced: bool = False) -> dict:
+        stop = self.stop_time_s
+        if reduced:
+            stop = self.reduced_stop_time_s if self.reduced_stop_time_s is not None else (
+                min(stop, DEFAULT_REDUCED_STOP_S) if stop is not None else DEFAULT_REDUCED_STOP_S)
+        return {"system": self.system, "scenario": str(self.scenario) if self.scenario else None,
+                "stop_time_s": stop, "step_s": self.step_s, "algorithm": self.algorithm}
+
+    def grid_rows(self, reduced: bool = False) -> list[dict]:
+        """The grid points as {name: value}; product: the first variable varies slowest."""
+        grid = dict(self.grid)
+        if reduced and grid:
+            if self.grid_mode == "zip" and not self.reduced_grid:
+                keep = _thin_indices(len(next(iter(grid.values()))), self.reduced_values)
+                grid = {k: [v[i] for i in keep] for k, v in grid.items()}
+            else:
+                grid = {k: self.reduced_grid.get(k) or _thin(v, self.reduced_values) for k, v in grid.items()}
+        if not grid:
+            return [{}]
+        names = list(grid)
+        rows = zip(*grid.values()) if self.grid_mode == "zip" else itertools.product(*grid.values())
+        return [dict(zip(names, row)) for row in rows]
+
+    def draw(self, sample: int) -> dict:
+        """The random values of sample ``sample``: each variable has its own stream, seeded by
+        (seed, sample, crc32(name)), so a draw does not depend on the number of samples, on the
+        other variables or on the grid point (common random numbers across the grid)."""
+        import numpy as np
+
+        out = {}
+        for name, dist in self.random.items():
+            seq = np.random.SeedSequence(self.seed, spawn_key=(sample, zlib.crc32(name.encode())))
+            out[name] = dist.draw(np.random.default_rng(seq))
+        return out
+
+    def resolve_sets(self, values: dict) -> dict:
+        sets = dict(self.fixed)
+        for name, value in values.items():
+            if name in self.targets:
+                for term in self.targets[name]:
+                    sets[term.parameter] = term.apply(value)
+            else:
+                sets[name] = value
+        return sets
+
+    def points(self, reduced: bool = False) -> list[Point]:
+        samples = self.samples if not reduced else min(self.samples, self.reduced_samples)
+        experiment = self.experiment(reduced)
+        out = []
+        for row in self.grid_rows(reduced):
+            for k in range(samples if self.random else 1):
+                values = dict(row)
+                if self.random:
+                    values["sample"] = k
+                    values.update(self.draw(k))
+                sets = self.resolve_sets({n: v for n, v in values.items() if n != "sample"})
+                out.append(Point(len(out), values, sets, run_id(experiment, sets)))
+        return out
+
+
+def run_id(experiment: dict, sets: dict) -> str:
+    """12 hex digits of SHA-1 over the canonical JSON of what defines a run."""
+    doc = {**experiment, "sets": {k: sets[k] for k in sorted(sets)}}
+    return hashlib.sha1(json.dumps(doc, sort_keys=True, default=str).encode()).hexdigest()[:12]
+
+
+def _thin_indices(n: int, keep: int) -> list[int]:
+    if n <= keep:
+        return list(range(n))
+    if keep <= 1:
+        return [0]
+    return sorted({round(i * (n - 1) / (keep - 1)) for i in range(keep)})
+
+
+def _thin(values: list, keep: int) -> list:
+    return [values[i] for i in _thin_indices(len(values), keep)]
+
+
+# -- parsing ---------------------------------------------------------------------------------------
+def _number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _unknown(where: str, keys, allowed, problems: list) -> None:
+    for k in keys:
+        if k not in allowed:
+            close = difflib.get_close_matches(k, list(allowed), n=1)
+            problems.append(f"{where}: unknown key {k!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+                            + f"; allowed: {', '.join(allowed)}")
+
+
+def _clean(x: float) -> float:
+    """A grid value from multiplication, rounded to 12 significant digits (0.1 * 3 -> 0.3)."""
+    return float(f"{x:.12g}")
+
+
+def parse_values(where: str, raw, problems: list) -> list:
+    """A list, ``{values}``, ``{start, stop, step}`` (stop included) or ``{start, stop, num[, scale]}``."""
+    if isinstance(raw, list):
+        values = raw
+    elif isinstance(raw, dict):
+        _unknown(where, raw, RANGE_KEYS, problems)
+        if "values" in raw:
+            values = raw["values"]
+            if not isinstance(values, list):
+                problems.append(f"{where}: 'values' must be a list")
+                return []
+        else:
+            start, stop = raw.get("start"), raw.get("stop")
+            if not (_number(start) and _number(stop)):
+                problems.append(f"{where}: a range needs numbers 'start' and 'stop' (and 'step' or 'num')")
+                return []
+            if ("step" in raw) == ("num" in raw):
+                problems.append(f"{where}: give exactly one of 'step' or 'num'")
+                return []
+            scale = raw.get("scale", "linear")
+            if scale not in ("linear", "log"):
+                problems.append(f"{where}: scale must be 'linear' or 'log', got {scale!r}")
+                return []
+            if "step" in raw:
+                step = raw["step"]
+                if not _number(step) or step <= 0:
+                    problems.append(f"{where}: step must be a number > 0, got {step!r}")
+                    return []
+                if scale == "log":
+                    problems.append(f"{where}: scale = 'log' needs 'num', not 'step'")
+                    return []
+                if stop < start:
+                    problems.append(f"{where}: stop ({stop}) < start ({start})")
+                    return []
+                n = int(math.floor((stop - start) / step + 1e-9)) + 1
+                if n > 100_000:
+                    problems.append(f"{where}: {n} values; more than 100000")
+                    return []
+                values = [_clean(start + i * step) for i in range(n)]
+            else:
+                num = raw["num"]
+                if not isinstance(num, int) or isinstance(num, bool) or num < 1:
+                    problems.append(f"{where}: num must be an integer >= 1, got {num!r}")
+                    return []
+                if scale == "log":
+                    if start <= 0 or stop <= 0:
+                        problems.append(f"{where}: scale = 'log' needs start and stop > 0")
+                        return []
+                    a, b = math.log(start), math.log(stop)
+                    values = [_clean(math.exp(a + (b - a) * i / (num - 1))) if num > 1 else float(start) for i in range(num)]
+                else:
+                    values = [_clean(start + (stop - start) * i / (num - 1)) if num > 1 else float(start) for i in range(num)]
+    else:
+        problems.append(f"{where}: expected a list of values or a range table, got {raw!r}")
+        return []
+    if not values:
+        problems.append(f"{where}: no values")
+    for v in values:
+        if not (_number(v) or isinstance(v, str)):
+            problems.append(f"{where}: value {v!r} is neither a finite number nor a string")
+    return list(values)
+
+
+def _parse_distribution(where: str, raw, problems: list) -> Distribution | None:
+    if not isinstance(raw, dict) or "distribution" not in raw:
+        problems.append(f"{where}: expected {{ distribution = {' | '.join(map(repr, DISTRIBUTIONS))}, ... }}")
+        return None
+    kind = raw["distribution"]
+    if kind not in DISTRIBUTIONS:
+        close = difflib.get_close_matches(str(kind), list(DISTRIBUTIONS), n=1)
+        problems.append(f"{where}: unknown distribution {kind!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+                        + f"; one of {', '.join(DISTRIBUTIONS)}")
+        return None
+    needed = DISTRIBUTIONS[kind]
+    _unknown(where, [k for k in raw if k != "distribution"], needed, problems)
+    args = {}
+    for k in needed:
+        if k not in raw:
+            problems.append(f"{where}: distribution {kind!r} needs {', '.join(needed)}; {k!r} missing")
+            return None
+        args[k] = raw[k]
+    if kind == "choice":
+        if not isinstance(args["values"], list) or not args["values"]:
+            problems.append(f"{where}: 'values' must be a non-empty list")
+            return None
+    else:
+        bad = [k for k in needed if not _number(args[k])]
+        if bad:
+            problems.append(f"{where}: {', '.join(bad)} must be finite numbers")
+            return None
+        if kind in ("uniform", "integers") and args["high"] < args["low"]:
+            problems.append(f"{where}: high ({args['high']}) < low ({args['low']})")
+        if kind == "normal" and args["std"] < 0:
+            problems.append(f"{where}: std must be >= 0")
+        if kind == "lognormal" and args["sigma"] < 0:
+            problems.append(f"{where}: sigma must be >= 0")
+        if kind == "integers" and not all(isinstance(args[k], int) for k in needed):
+            problems.append(f"{where}: low and high must be integers")
+    return Distribution(kind, args)
+
+
+def _parameter_name(where: str, name: str, problems: list) -> bool:
+    if "." not in name or name.startswith(".") or name.endswith("."):
+        problems.append(f"{where}: {name!r} is not an instance.variable name (e.g. 'maneuver.rate_rad_s')")
+        return False
+    return True
+
+
+def parse_spec(doc: dict, source: str = "<spec>", base_dir: Path | None = None, resolve=None) -> SweepSpec:
+    """Validate a parsed TOML document; ``resolve(system) -> Path`` finds a system by name
+    (default: ``fmu_gearbox.cosim.run.resolve_system``).  Raises ParameterError listing every problem."""
+    problems: list[str] = []
+    base_dir = base_dir or Path(".")
+    _unknown(source, doc, TOP_KEYS, problems)
+
+    def typed(table: dict, key: str, types, where: str, default=None):
+        if key not in table:
+            return default
+        v = table[key]
+        if isinstance(v, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
+            problems.append(f"{where}: {key} must be {getattr(types, '__name__', types)}, got {v!r}")
+            return default
+        if not isinstance(v, types):
+            names = "/".join(t.__name__ for t in (types if isinstance(types, tuple) else (types,)))
+            problems.append(f"{where}: {key} must be {names}, got {v!r}")
+            return default
+        return v
+
+    name = typed(doc, "name", str, source) or (Path(source).stem if source != "<spec>" else "sweep")
+    description = typed(doc, "description", str, source, "")
+    system = typed(doc, "system", str, source)
+    if system is None and "system" not in doc:
+        problems.append(f"{source}: 'system' is required (a name under systems/ or a path)")
+    system_path = None
+    if system:
+        local = base_dir / system
+        if local.exists():
+            system_path = local.resolve()
+        else:
+            try:
+                if resolve is None:
+                    from ..cosim.run import resolve_system as resolve
+                system_path = Path(resolve(system)).resolve()
+            except ParameterError as exc:
+                problems.extend(f"{source}: system: {p}" for p in exc.problems)
+    scenario = typed(doc, "scenario", str, source)
+    scenario_path = None
+    if scenario:
+        scenario_path = (base_dir / scenario).resolve()
+        if not scenario_path.is_file():
+            problems.append(f"{source}: scenario: no file {scenario_path}")
+    times = {}
+    for key in ("stop_time_s", "step_s"):
+        v = typed(doc, key, (int, float), source)
+        if v is not None and (not _number(v) or v <= 0):
+            problems.append(f"{source}: {key} must be > 0, got {v!r}")
+            v = None
+        times[key] = float(v) if v is not None else None
+    algorithm = typed(doc, "algorithm", str, source)
+    if algorithm is not None and algorithm not in ALGORITHMS:
+        problems.append(f"{source}: algorithm must be one of {', '.join(ALGORITHMS)}, got {algorithm!r}")
+
+    metrics = typed(doc, "metrics", list, source, [])
+    for m in metrics:
+        if not isinstance(m, str) or not m:
+            problems.append(f"{source}: metrics: {m!r} is not a dotted path like 'lsc.overall'")
+    metrics = [m for m in metrics if isinstance(m, str) and m]
+
+    tables = {}
+    for key in ("fixed", "grid", "random", "targets", "signals", "run", "reduced"):
+        t = doc.get(key, {})
+        if not isinstance(t, dict):
+            problems.append(f"{source}: [{key}] must be a table")
+            t = {}
+        tables[key] = t
+
+    # targets first: grid and random names may refer to them
+    targets = {}
+    for tname, terms in tables["targets"].items():
+        where = f"{source}: [targets.{tname}]"
+        if not isinstance(terms, dict) or not terms:
+            problems.append(f"{where}: expected a table of 'instance.variable' = scale or {{ scale, offset, power }}")
+            continue
+        out = []
+        for param, t in terms.items():
+            w = f"{where} {param!r}"
+            if not _parameter_name(w, param, problems):
+                continue
+            if _number(t):
+                out.append(Term(param, float(t)))
+            elif isinstance(t, dict):
+                _unknown(w, t, TARGET_KEYS, problems)
+                vals = {k: t.get(k, d) for k, d in (("scale", 1.0), ("offset", 0.0), ("power", 1.0))}
+                if not all(_number(v) for v in vals.values()):
+                    problems.append(f"{w}: scale, offset and power must be finite numbers")
+                    continue
+                out.append(Term(param, *(float(vals[k]) for k in ("scale", "offset", "power"))))
+            else:
+                problems.append(f"{w}: expected a number (scale) or {{ scale, offset, power }}, got {t!r}")
+        targets[tname] = out
+
+    def swept_name(where: str, name: str) -> bool:
+        if name in targets:
+            return True
+        if "." not in name:
+            close = difflib.get_close_matches(name, list(targets), n=1)
+            problems.append(f"{where}: {name!r} is neither an instance.variable name nor a target defined in [targets]"
+                            + (f" (did you mean {close[0]!r}?)" if close else ""))
+            return False
+        return _parameter_name(where, name, problems)
+
+    fixed = {}
+    for k, v in tables["fixed"].items():
+        where = f"{source}: [fixed] {k!r}"
+        if _parameter_name(where, k, problems):
+            if not (_number(v) or isinstance(v, str)):
+                problems.append(f"{where}: value must be a finite number or a string, got {v!r}")
+            fixed[k] = v
+
+    grid_t = dict(tables["grid"])
+    mode = grid_t.pop("mode", "product")
+    if mode not in ("product", "zip"):
+        problems.append(f"{source}: [grid] mode must be 'product' or 'zip', got {mode!r}")
+    grid = {}
+    for k, raw in grid_t.items():
+        where = f"{source}: [grid] {k!r}"
+        if swept_name(where, k):
+            grid[k] = parse_values(where, raw, problems)
+            if k in targets:
+                for v in grid[k]:
+                    if not _number(v):
+                        problems.append(f"{where}: target values must be numbers, got {v!r}")
+    if mode == "zip" and grid:
+        lengths = {k: len(v) for k, v in grid.items()}
+        if len(set(lengths.values())) > 1:
+            problems.append(f"{source}: [grid] mode = 'zip' needs equally long value lists; lengths: "
+                            + ", ".join(f"{k} {n}" for k, n in lengths.items()))
+
+    random_t = dict(tables["random"])
+    seed = random_t.pop("seed", 0)
+    samples = random_t.pop("samples", None)
+    rand = {}
+    for k, raw in random_t.items():
+        where = f"{source}: [random] {k!r}"
+        if swept_name(where, k):
+            d = _parse_distribution(where, raw, problems)
+            if d is not None:
+                rand[k] = d
+    if rand or samples is not None:
+        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+            problems.append(f"{source}: [random] seed must be an integer >= 0, got {seed!r}")
+            seed = 0
+        if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
+            problems.append(f"{source}: [random] samples must be an integer >= 1, got {samples!r}")
+            samples = 0
+        if not rand:
+            problems.append(f"{source}: [random] has samples but no variable to draw")
+    for k in set(grid) & set(rand):
+        problems.append(f"{source}: {k!r} is both in [grid] and in [random]")
+    for k in fixed:
+        for where, names in (("[grid]", grid), ("[random]", rand)):
+            if k in names:
+                problems.append(f"{source}: {k!r} is both in [fixed] and in {where}")
+    set_by_targets = {}
+    for tname in list(grid) + list(rand):
+        for term in targets.get(tname, ()):
+            if term.parameter in set_by_targets:
+                problems.append(f"{source}: {term.parameter!r} is set by both {set_by_targets[term.parameter]!r} and {tname!r}")
+            set_by_targets[term.parameter] = tname
+            if term.parameter in grid or term.parameter in rand:
+                problems.append(f"{source}: {term.parameter!r} is swept and also set by target {tname!r}")
+    unused = [t for t in targets if t not in grid and t not in rand]
+    for t in unused:
+        problems.append(f"{source}: [targets.{t}] is defined but not swept in [grid] or [random]")
+    if not grid and not rand:
+        problems.append(f"{source}: nothing to sweep: give a [grid] or a [random] table")
+
+    signals = []
+    for sname, raw in tables["signals"].items():
+        where = f"{source}: [signals] {sname!r}"
+        if not isinstance(raw, dict):
+            problems.append(f"{where}: expected {{ variable = 'instance.output', stat = 'mean', after_s = 0.0 }}")
+            continue
+        _unknown(where, raw, SIGNAL_KEYS, problems)
+        var = raw.get("variable")
+        stat = raw.get("stat", "mean")
+        after = raw.get("after_s", 0.0)
+        if not isinstance(var, str) or not _parameter_name(where, var, problems):
+            if not isinstance(var, str):
+                problems.append(f"{where}: 'variable' (instance.output) is required")
+            continue
+        if stat not in STATS:
+            problems.append(f"{where}: stat must be one of {', '.join(STATS)}, got {stat!r}")
+            continue
+        if not _number(after) or after < 0:
+            problems.append(f"{where}: after_s must be a number >= 0")
+            continue
+        signals.append(Signal(sname, var, stat, float(after)))
+
+    run_t = tables["run"]
+    _unknown(f"{source}: [run]", run_t, RUN_KEYS, problems)
+    retries = typed(run_t, "retries", int, f"{source}: [run]", 1)
+    if retries < 0:
+        problems.append(f"{source}: [run] retries must be >= 0")
+    timeout = typed(run_t, "timeout_s", (int, float), f"{source}: [run]")
+    if timeout is not None and timeout <= 0:
+        problems.append(f"{source}: [run] timeout_s must be > 0")
+    keep_logs = typed(run_t, "keep_logs", bool, f"{source}: [run]", False)
+    table = typed(run_t, "table", str, f"{source}: [run]", "parquet")
+    if table not in TABLES:
+        problems.append(f"{source}: [run] table must be one of {', '.join(TABLES)}, got {table!r}")
+
+    red = tables["reduced"]
+    _unknown(f"{source}: [reduced]", red, REDUCED_KEYS, problems)
+    r_values = typed(red, "values_per_variable", int, f"{source}: [reduced]", DEFAULT_REDUCED_VALUES)
+    r_samples = typed(red, "samples", int, f"{source}: [reduced]", DEFAULT_REDUCED_SAMPLES)
+    for key, v in (("values_per_variable", r_values), ("samples", r_samples)):
+        if v < 1:
+            problems.append(f"{source}: [reduced] {key} must be >= 1")
+    r_stop = typed(red, "stop_time_s", (int, float), f"{source}: [reduced]")
+    if r_stop is not None and r_stop <= 0:
+        problems.append(f"{source}: [reduced] stop_time_s must be > 0")
+    r_grid = {}
+    rg = red.get("grid", {})
+    if not isinstance(rg, dict):
+        problems.append(f"{source}: [reduced.grid] must be a table")
+        rg = {}
+    for k, raw in rg.items():
+        where = f"{source}: [reduced.grid] {k!r}"
+        if k not in grid:
+            problems.append(f"{where}: not a [grid] variable; grid: {', '.join(grid) or '(none)'}")
+            continue
+        r_grid[k] = parse_values(where, raw, problems)
+    if mode == "zip" and r_grid and set(r_grid) != set(grid):
+        problems.append(f"{source}: [reduced.grid] with mode = 'zip' must give every grid variable")
+
+    if problems:
+        raise ParameterError(problems)
+    return SweepSpec(name=name, system=system, system_path=system_path, description=description,
+                     scenario=scenario_path, stop_time_s=times["stop_time_s"], step_s=times["step_s"],
+                     algorithm=algorithm, metrics=metrics, fixed=fixed, grid=grid, grid_mode=mode,
+                     random=rand, seed=seed, samples=samples or 0, targets=targets, signals=signals,
+                     retries=retries, timeout_s=float(timeout) if timeout else None, keep_logs=keep_logs,
+                     table=table, reduced_values=r_values, reduced_samples=r_samples,
+                     reduced_stop_time_s=float(r_stop) if r_stop else None, reduced_grid=r_grid)
+
+
+def load_spec(path: str | Path, resolve=None) -> SweepSpec:
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"{path}: no such sweep spec file")
+    try:
+        doc = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{path}: not valid TOML: {exc}") from None
+    spec = parse_spec(doc, str(path), path.parent, resolve)
+    spec.path = path
+    return spec
