@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TESTSTAMP := $(VENV)/.installed-test
 
-.PHONY: demo test test-cosim venv clean bench docs fmus
+.PHONY: demo test venv clean bench docs fmus
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -27,11 +27,6 @@ demo: $(STAMP)
 test: $(TESTSTAMP)
 	$(BIN)/python -m pytest -q
 
-# Co-simulation cases with FMU instances (our master vs libcosimpy, convergence): not in `make
-# test` while pythonfmu's heap corruption can crash the process (tests/cosim/run_fmu_cases.py).
-test-cosim: $(TESTSTAMP)
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/cosim/run_fmu_cases.py -o python_files=run_fmu_cases.py
-
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 
@@ -45,4 +40,4 @@ fmus: $(STAMP)
 	$(BIN)/fmu-gearbox build --all --out exports
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build *.egg-info demo-output runs sweeps run.mcap

@@ -1,7 +1,9 @@
 """The main job on embedded defaults: a kinematics and modal report of the default preset
-(peng2022-loop, seed 004: sun input 4000 rpm, 2800 N m on the carrier) and a 0.1 s time-domain
-run of it in seed 004's loop maneuver (3 rad/s, R = 10 m, rectangular mesh stiffness), printed
-and written to demo-output/report.json.
+(peng2022-loop, seed 004: sun input 4000 rpm, 2800 N m on the carrier), a 0.1 s run of the bare
+simulator in seed 004's loop maneuver (3 rad/s, R = 10 m, rectangular mesh stiffness), written to
+demo-output/report.json, and the co-simulation of systems/helicopter_loop (motor, gearbox,
+rotor and maneuver FMUs) for 0.5 s, logged to run.mcap with a summary and a plot
+(demo-output/loop.png).  Missing FMUs are built first.
 """
 
 from __future__ import annotations
@@ -21,6 +23,9 @@ def add_arguments(p) -> None:
     p.add_argument("--speed-rpm", type=float, default=4000.0, help="sun speed [rpm]")
     p.add_argument("--output-torque-Nm", type=float, default=2800.0, help="carrier load torque [N m]")
     p.add_argument("--out", default="demo-output", help="output folder")
+    p.add_argument("--stop-time", type=float, default=0.5, help="simulated time of the co-simulation [s]")
+    p.add_argument("--log", default="run.mcap", help="the co-simulation's MCAP log")
+    p.add_argument("--no-cosim", action="store_true", help="only the reports and the bare-simulator run")
 
 
 def _loop_run(args) -> dict:
@@ -74,4 +79,30 @@ def run(args) -> int:
         print(f"  {len(derived)} values derived from geometry (see report): "
               + ", ".join(d.key for d in derived[:4]) + (" ..." if len(derived) > 4 else ""))
     print(f"  wrote {out / 'report.json'}")
+    if not args.no_cosim:
+        _cosimulation(args, out)
     return 0
+
+
+def _cosimulation(args, out: Path) -> None:
+    from ..cosim.run import run_system
+    from ..review.plots import plot_signals
+    from ..review.reader import RunLog
+
+    args.hard_exit = True   # FMU instances in this process: see cli/main.py
+    print(f"co-simulation: systems/helicopter_loop for {args.stop_time:g} s (motor, gearbox, rotor, "
+          f"maneuver FMUs; Jacobi, 0.1 ms steps)", flush=True)
+    outcome = run_system("helicopter_loop", stop_time_s=args.stop_time, out=args.log, quiet=False)
+    summary, run = outcome.summary, outcome.summary["run"]
+    print(f"  {run['steps']} steps in {run['wall_time_s']:.1f} s (real-time factor {run['real_time_factor']:.3g})")
+    if "lsc" in summary:
+        lsc = summary["lsc"]
+        print(f"  LSC sun-planet {' '.join(f'{v:.4f}' for v in lsc['sun_planet'])}, overall {lsc['overall']:.4f}")
+    png = out / "loop.png"
+    plot_signals(RunLog(args.log), ["gearbox.sun_planet[1].force", "gearbox.sun_planet[2].force",
+                                    "gearbox.sun_planet[3].force", "gearbox.sun_planet[4].force"], png,
+                 title="helicopter_loop: sun-planet mesh forces")
+    (out / "run-summary.json").write_text(json.dumps(summary, indent=2, default=str))
+    print(f"  wrote {args.log} (fmu-gearbox review summary {args.log}), {png}, {out / 'run-summary.json'}")
+    print(f"  Foxglove: open {args.log} (Open local file); Plot panel: /fmu/gearbox.sun_planet_1_force, ...; "
+          f"3D panel: frame 'world', topics /tf and /scene; Log panel: /log (docs/review.md)")

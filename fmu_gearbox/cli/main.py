@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from ..errors import GearboxError
@@ -20,7 +21,11 @@ COMMANDS = {
     "modal": ("modal", "natural frequencies and mode types of the lumped model"),
     "simulate": ("simulate", "time-domain run of an operating point: load sharing, mesh forces, contact, time series"),
     "build": ("build", "build FMUs (gearbox per gear set, motor, rotor, maneuver kinematics) into exports/"),
+    "run": ("run", "run a co-simulation system (SSP) with the project's master, logged to MCAP"),
+    "systems": ("systems", "list the shipped co-simulation systems"),
+    "sweep": ("sweep", "parameter sweeps and Monte-Carlo studies of a system on Dask, local or on a cluster"),
     "demo": ("demo", "the main job on embedded defaults (what `make demo` runs)"),
+    "review": ("review", "review an MCAP run log: info, summary, spectrum, plot, report, export, recover"),
 }
 
 
@@ -52,7 +57,17 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.run(args) or 0)
+        status = int(args.run(args) or 0)
+        if argv is None and getattr(args, "hard_exit", False):
+            # Workaround (pythonfmu 0.7 heap corruption, tests/cosim/test_fmu_cases.py): a process
+            # that ran gearbox FMU instances can abort in the interpreter's final garbage
+            # collection after everything is done (seen: 1 of 4 wind-turbine runs).  A command
+            # that instantiated FMUs has written and closed all its files by now; it leaves
+            # without that final collection so its exit status is its own.
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(status)
+        return status
     except GearboxError as exc:
         if args.debug:
             raise

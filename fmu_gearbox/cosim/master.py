@@ -54,13 +54,18 @@ from . import ssp
 
 ALGORITHMS = ("jacobi", "gauss_seidel")
 LOG_LINES = 10
+INIT_PASSES = 10   # output -> input propagation passes in initialization mode
 _CALLBACKS: list = []
 _PYTHONFMU_MODULE_REFERENCES: list = []
 _STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 
 
 class Observer(Protocol):
-    """Read-only watcher.  ``variables``: the (instance, variable) pairs it will ``get``."""
+    """Read-only watcher.  ``variables``: the (instance, variable) pairs it will ``get`` -- or,
+    instead, a method ``select(master)`` returning them, called once the FMUs are instantiated
+    (``master.instances[name].md`` is then each FMU's model description).  Optional method
+    ``on_log(master, instance, status, message)``: every message an FMU logged, in order, given
+    after the call that logged it (at most one macro step late)."""
     variables: Sequence[tuple[str, str]]
 
     def on_start(self, master: "Master") -> None: ...
@@ -125,10 +130,13 @@ class _Instance:
         self.md = read_model_description(str(path))
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.log: collections.deque[str] = collections.deque(maxlen=LOG_LINES)
+        self.pending_log: list[tuple[str, str]] = []   # (status, message) not yet given to observers
         self.last_inputs: dict[str, object] = {}
         self.read: dict[str, list[int]] = {t: [] for t in ssp.SSP_TYPES}   # vrs read after a step
         self.names_of: dict[str, list[str]] = {t: [] for t in ssp.SSP_TYPES}
         self.values: dict[str, object] = {}
+        self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array)
+        self._get_arrays = None                     # (n, vr array, value array) of the Real reads
         self.slave = None
         self.initialized = False
         self.fatal = False
@@ -147,7 +155,9 @@ class _Instance:
 
         def logger(_component, _instance, status, _category, message):
             label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
-            self.log.append(f"[{label}] {message.decode('utf-8', 'replace')}")
+            text = message.decode('utf-8', 'replace')
+            self.log.append(f"[{label}] {text}")
+            self.pending_log.append((label, text))
 
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(logger)
@@ -184,11 +194,41 @@ class _Instance:
         else:
             self.slave.setString(vr, [str(value)])
         self.last_inputs[name] = value
+        if v.causality == "input":
+            self.values[name] = value
+
+    def set_many(self, names: list[str], values: list) -> None:
+        """Set several inputs, one FMI call per type (Real through reused ctypes arrays)."""
+        reals = [(n, v) for n, v in zip(names, values) if self.variables[n].type == "Real"]
+        if len(reals) < len(names):
+            for n, v in zip(names, values):
+                if self.variables[n].type != "Real":
+                    self.set(n, v)
+        if reals:
+            key = tuple(n for n, _ in reals)
+            cached = self._set_arrays.get(key)
+            if cached is None:
+                from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+                vrs = [self.variables[n].valueReference for n in key]
+                cached = self._set_arrays[key] = ((fmi2ValueReference * len(vrs))(*vrs), (fmi2Real * len(vrs))())
+            vr_arr, val_arr = cached
+            val_arr[:] = [float(v) for _, v in reals]
+            self.slave.fmi2SetReal(self.slave.component, vr_arr, len(reals), val_arr)
+            self.last_inputs.update(reals)
+            self.values.update(reals)
 
     def read_outputs(self) -> None:
         s = self.slave
-        for typ, getter in (("Real", s.getReal), ("Integer", s.getInteger), ("Boolean", s.getBoolean),
-                            ("String", s.getString)):
+        reals = self.read["Real"]
+        if reals:
+            # fmpy's getReal builds two ctypes arrays per call; these are built once per read set
+            if self._get_arrays is None or self._get_arrays[0] != len(reals):
+                from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+                self._get_arrays = (len(reals), (fmi2ValueReference * len(reals))(*reals), (fmi2Real * len(reals))())
+            n, vr_arr, val_arr = self._get_arrays
+            s.fmi2GetReal(s.component, vr_arr, n, val_arr)
+            self.values.update(zip(self.names_of["Real"], val_arr[:]))
+        for typ, getter in (("Integer", s.getInteger), ("Boolean", s.getBoolean), ("String", s.getString)):
             if self.read[typ]:
                 self.values.update(zip(self.names_of[typ], getter(self.read[typ])))
 
@@ -200,10 +240,16 @@ class _Instance:
                     self.slave.terminate()
             except Exception:  # noqa: BLE001 - freeing must go on
                 pass
-            try:
-                self.slave.fmi2FreeInstance(self.slave.component)
-            except Exception:  # noqa: BLE001
-                pass
+            # Not after fmi2Fatal: pythonfmu 0.7 releases the Python slave object when it turns
+            # an exception into fmi2Fatal, and fmi2FreeInstance releases it again (measured: a
+            # segfault in the next garbage collection in 5 of 5 runs of a failed initialization
+            # once the master read outputs in initialization mode; 0 of 3 when skipped).  The
+            # C++ wrapper object is leaked instead.
+            if not self.fatal:
+                try:
+                    self.slave.fmi2FreeInstance(self.slave.component)
+                except Exception:  # noqa: BLE001
+                    pass
 
     def unload(self) -> None:
         if self.slave is not None:
@@ -268,7 +314,8 @@ class Master:
 
     def __init__(self, system: ssp.SystemDescription, base_dir: str | Path, step_ns: int,
                  algorithm: str = "jacobi", step_multiples: dict[str, int] | None = None,
-                 fmu_dir: str | Path | None = None, order: Sequence[str] | None = None):
+                 fmu_dir: str | Path | None = None, order: Sequence[str] | None = None,
+                 max_retries: int = 0, algebraic_loops: str = "warn"):
         problems = []
         if algorithm not in ALGORITHMS:
             problems.append(f"algorithm: must be one of {', '.join(ALGORITHMS)}, got {algorithm!r}")
@@ -281,6 +328,17 @@ class Master:
                 problems.append(f"step_multiples: no component named {name!r}")
             elif not isinstance(m, int) or m < 1:
                 problems.append(f"step_multiples[{name!r}]: must be an integer >= 1, got {m!r}")
+        if not isinstance(max_retries, int) or not 0 <= max_retries <= 20:
+            problems.append(f"max_retries: must be an integer 0..20 (halvings of a rejected step), got {max_retries!r}")
+        elif max_retries and algorithm != "jacobi":
+            problems.append("max_retries: step rejection is available with the jacobi algorithm only")
+        elif max_retries and any(m != 1 for m in (step_multiples or {}).values()):
+            problems.append("max_retries: step rejection needs every step multiple to be 1")
+        elif max_retries and isinstance(step_ns, int) and step_ns % (1 << max_retries):
+            problems.append(f"max_retries: the step {step_ns} ns halved {max_retries} times is not a whole "
+                            f"number of nanoseconds")
+        if algebraic_loops not in ("warn", "error", "ignore"):
+            problems.append(f"algebraic_loops: must be one of warn, error, ignore, got {algebraic_loops!r}")
         if order is not None and sorted(order) != sorted(names):
             problems.append(f"order: must name every component once ({', '.join(sorted(names))}), got {list(order)}")
         if problems:
@@ -300,6 +358,11 @@ class Master:
         self.step_count = 0
         self.time_ns = 0
         self._running = False
+        self.max_retries, self.on_algebraic_loop = max_retries, algebraic_loops
+        self.loops: list[list[str]] = []   # algebraic loops found at initialization
+        self.rejected_steps = 0            # steps an FMU discarded and that were retried halved
+        self.interrupted = False           # the run was stopped by KeyboardInterrupt (Ctrl-C)
+        self.init_unsettled = False        # initial values still changed after INIT_PASSES passes
 
     @classmethod
     def from_ssd(cls, path: str | Path, step_ns: int | None = None, **kwargs) -> "Master":
@@ -320,17 +383,30 @@ class Master:
         self.manipulators.append(manipulator)
 
     def override(self, instance: str, variable: str, value) -> None:
-        """Replace an input's value (connected or not) from now on; ``clear_override`` ends it."""
+        """Replace an input's value (connected or not) -- or a tunable parameter's -- from now on,
+        before each step of that FMU; ``clear_override`` ends it."""
         inst = self.instances[instance]
-        if inst.variables[variable].causality != "input":
-            raise ParameterError(f"override {instance}.{variable}: not an input")
+        var = inst.variables[variable]
+        if var.causality != "input" and var.variability != "tunable":
+            raise ParameterError(f"override {instance}.{variable}: not an input or tunable parameter")
         self.overrides[(instance, variable)] = value
+
+    def current_input(self, instance: str, variable: str):
+        """The value an input (or parameter) has now: an override, else the value last set by a
+        connection or the parameter set, else its start value."""
+        inst = self.instances[instance]
+        if (instance, variable) in self.overrides:
+            return self.overrides[(instance, variable)]
+        if variable in inst.last_inputs:
+            return inst.last_inputs[variable]
+        start = inst.variables[variable].start
+        return 0.0 if start is None else start
 
     def clear_override(self, instance: str, variable: str) -> None:
         self.overrides.pop((instance, variable), None)
 
     def get(self, instance: str, variable: str):
-        """The latest value of a connected or requested output."""
+        """The latest value of a connected or requested output, or of an input the master set."""
         try:
             return self.instances[instance].values[variable]
         except KeyError:
@@ -357,39 +433,104 @@ class Master:
             inst = _Instance(comp, ssp.fmu_path(comp, self.base_dir, self.fmu_dir), self.multiples[comp.name])
             self.instances[comp.name] = inst
             self._call(inst, "fmi2Instantiate", inst.instantiate)
+        self._check_algebraic_loops()
+        if self.max_retries:
+            unable = [n for n, i in self.instances.items() if not i.md.coSimulation.canGetAndSetFMUstate]
+            if unable:
+                raise ParameterError(f"max_retries: step rejection needs FMU state from every FMU; "
+                                     f"{', '.join(unable)} cannot get and set its state")
         for conn in self.system.connections:
             src, dst = self.instances[conn.start_element], self.instances[conn.end_element]
             src.want(conn.start_connector)
             self.links.append(_Link(src, conn.start_connector, dst, conn.end_connector, conn.type,
                                     math.lcm(src.multiple, dst.multiple), conn.label()))
+        fed = {(link.target.name, link.target_name) for link in self.links}
         for obs in self.observers:
-            for name, var in getattr(obs, "variables", ()):
+            chosen = obs.select(self) if hasattr(obs, "select") else getattr(obs, "variables", ())
+            obs.variables = list(chosen)
+            for name, var in obs.variables:
                 if name not in self.instances or var not in self.instances[name].variables:
                     raise ParameterError(f"observer variable {name}.{var}: no such variable")
-                self.instances[name].want(var)
+                # a connected input holds what the master set (mirrored into the values by
+                # set/set_many): no need to read it back through the FMU
+                if (name, var) not in fed:
+                    self.instances[name].want(var)
         for inst in self.instances.values():
             self._call(inst, "fmi2SetupExperiment", inst.slave.setupExperiment, None, 0.0)
             for key, value in inst.parameters.items():
                 self._call(inst, f"set {key}", inst.set, key, value)
         for inst in self.instances.values():
             self._call(inst, "fmi2EnterInitializationMode", inst.slave.enterInitializationMode)
+        self._settle_initial_values()
         for inst in self.instances.values():
             self._call(inst, "fmi2ExitInitializationMode", inst.slave.exitInitializationMode)
             inst.initialized = True
         for inst in self.instances.values():
             self._call(inst, "get outputs", inst.read_outputs)
-        for link in self.links:
-            self._transfer(link)
+        self._transfer(self.links)
         self._running = True
         for obs in self.observers:
             obs.on_start(self)
+        self._dispatch_logs()
 
-    def _transfer(self, link: _Link) -> None:
-        self._set_input(link.target, link.target_name, link.source.values[link.source_name])
+    def _settle_initial_values(self) -> None:
+        """In initialization mode: read every connected output and set the inputs, again and
+        again until no input changes (at most INIT_PASSES passes; the FMUs of this project
+        settle in one: their outputs at t = 0 do not depend on their inputs but through the
+        gearbox's initial equilibrium, which takes the base motion).  Then the FMUs initialize
+        with the values their neighbours will hand them, e.g. the gearbox's equilibrium under
+        the maneuver's gravity."""
+        for _ in range(INIT_PASSES):
+            for inst in self.instances.values():
+                self._call(inst, "get outputs (initialization mode)", inst.read_outputs)
+            changed = any(link.target.last_inputs.get(link.target_name) != link.source.values[link.source_name]
+                          for link in self.links)
+            self._transfer(self.links)
+            if not changed:
+                return
+        self.init_unsettled = True
 
-    def _set_input(self, inst: _Instance, name: str, value) -> None:
-        value = self.overrides.get((inst.name, name), value)
-        self._call(inst, f"set {name}", inst.set, name, value)
+    def _check_algebraic_loops(self) -> None:
+        from .loops import algebraic_loops
+
+        self.loops = algebraic_loops(self.system, {n: i.md for n, i in self.instances.items()})
+        if not self.loops or self.on_algebraic_loop == "ignore":
+            return
+        text = "; ".join(" -> ".join(loop + loop[:1]) for loop in self.loops)
+        message = (f"system {self.system.name!r}: {len(self.loops)} algebraic loop(s) through direct "
+                   f"feedthrough, solved with a one-step lag by this fixed-step master: {text}")
+        if self.on_algebraic_loop == "error":
+            raise ParameterError(message)
+        import warnings
+        warnings.warn(message, stacklevel=3)
+
+    def _dispatch_logs(self) -> None:
+        for inst in self.instances.values():
+            if inst.pending_log:
+                messages, inst.pending_log = inst.pending_log, []
+                for obs in self.observers:
+                    if hasattr(obs, "on_log"):
+                        for status, text in messages:
+                            obs.on_log(self, inst.name, status, text)
+
+    def _transfer(self, links) -> None:
+        """Hand the links' source values to their targets: one setter call per target FMU and
+        type (a pythonfmu setter call costs ~30 us: one per connection was the largest single
+        cost of a helicopter_loop step).  Overrides replace connected values."""
+        batches: dict[str, tuple[_Instance, list, list]] = {}
+        overrides = self.overrides
+        for link in links:
+            target = link.target
+            value = link.source.values[link.source_name]
+            if overrides:
+                value = overrides.get((target.name, link.target_name), value)
+            batch = batches.get(target.name)
+            if batch is None:
+                batch = batches[target.name] = (target, [], [])
+            batch[1].append(link.target_name)
+            batch[2].append(value)
+        for target, names, values in batches.values():
+            self._call(target, f"set {', '.join(names)}", target.set_many, names, values)
 
     def _apply_overrides(self, inst: _Instance) -> None:
         for (name, var), value in self.overrides.items():
@@ -407,13 +548,47 @@ class Master:
     def _due(self, inst: _Instance) -> bool:
         return self.step_count % inst.multiple == 0
 
-    def _do_step(self, inst: _Instance) -> None:
+    def _do_step(self, inst: _Instance, t_ns: int | None = None, h_ns: int | None = None) -> None:
         # h as the difference of the two communication points in double, not step_ns / 1e9: then
         # t + h is exactly the next point's double, and the numbers are libcosim's bit for bit
         # (measured: step_ns / 1e9 drifts from libcosim by an ulp at step 3, 2.5e-10 after 500 steps)
-        t = self.time_ns / 1e9
-        h = (self.time_ns + inst.multiple * self.step_ns) / 1e9 - t
+        t_ns = self.time_ns if t_ns is None else t_ns
+        h_ns = inst.multiple * self.step_ns if h_ns is None else h_ns
+        t = t_ns / 1e9
+        h = (t_ns + h_ns) / 1e9 - t
         self._call(inst, f"fmi2DoStep(t = {t!r} s, h = {h!r} s)", inst.slave.doStep, t, h)
+
+    def _jacobi_retrying(self, t_ns: int, h_ns: int, depth: int) -> None:
+        """One Jacobi step of every FMU from t_ns to t_ns + h_ns (every multiple is 1).  If an FMU
+        discards it (fmi2Discard: "this step was too large"), every FMU is put back to the state
+        saved before it and the step is done as two halves, down to ``max_retries`` halvings;
+        a discard at the last level, or any other failure, is the run's SimulationError."""
+        insts = list(self.instances.values())
+        saved = [self._call(i, "fmi2GetFMUstate", i.slave.getFMUstate) for i in insts] if depth < self.max_retries else None
+        try:
+            for inst in insts:
+                self._apply_overrides(inst)
+                self._do_step(inst, t_ns, h_ns)
+        except SimulationError as err:
+            if saved is None or getattr(err.__cause__, "status", None) != 2:
+                raise
+            for inst, state in zip(insts, saved):
+                self._call(inst, "fmi2SetFMUstate", inst.slave.setFMUstate, state)
+            self._free_states(insts, saved)
+            self.rejected_steps += 1
+            half = h_ns // 2
+            self._jacobi_retrying(t_ns, half, depth + 1)
+            self._jacobi_retrying(t_ns + half, half, depth + 1)
+            return
+        if saved is not None:
+            self._free_states(insts, saved)
+        for inst in insts:
+            self._call(inst, "get outputs", inst.read_outputs)
+        self._transfer(self.links)
+
+    def _free_states(self, insts, states) -> None:
+        for inst, state in zip(insts, states):
+            self._call(inst, "fmi2FreeFMUstate", inst.slave.freeFMUstate, state)
 
     def step(self) -> None:
         """One macro step: manipulators, algorithm, observers."""
@@ -421,7 +596,11 @@ class Master:
         for m in self.manipulators:
             m.before_step(self, t_ns)
         due = [inst for inst in self.instances.values() if self._due(inst)]
-        if self.algorithm == "jacobi":
+        if self.max_retries:
+            self._jacobi_retrying(t_ns, self.step_ns, 0)
+            self.step_count += 1
+            self.time_ns = self.step_count * self.step_ns
+        elif self.algorithm == "jacobi":
             for inst in due:
                 self._apply_overrides(inst)
                 self._do_step(inst)
@@ -430,9 +609,7 @@ class Master:
             for inst in self.instances.values():
                 if self.step_count % inst.multiple == 0:
                     self._call(inst, "get outputs", inst.read_outputs)
-            for link in self.links:
-                if self.step_count % link.period == 0:
-                    self._transfer(link)
+            self._transfer([link for link in self.links if self.step_count % link.period == 0])
         else:
             order, incoming = self._gs_plan()
             done = set()
@@ -441,9 +618,7 @@ class Master:
                 if not self._due(inst):
                     continue
                 # inputs from drivers that already finished their step in this macro step
-                for link in incoming[inst.name]:
-                    if link.source.name in done:
-                        self._transfer(link)
+                self._transfer([link for link in incoming[inst.name] if link.source.name in done])
                 self._apply_overrides(inst)
                 self._do_step(inst)
                 if next_count % inst.multiple == 0:
@@ -451,9 +626,8 @@ class Master:
                     done.add(inst.name)
             self.step_count = next_count
             self.time_ns = self.step_count * self.step_ns
-            for link in self.links:
-                if self.step_count % link.period == 0:
-                    self._transfer(link)
+            self._transfer([link for link in self.links if self.step_count % link.period == 0])
+        self._dispatch_logs()
         for obs in self.observers:
             obs.on_step(self, self.time_ns)
 
@@ -461,6 +635,7 @@ class Master:
         """Terminate and free every instance (idempotent)."""
         if self._running:
             self._running = False
+            self._dispatch_logs()
             for obs in self.observers:
                 obs.on_stop(self)
         free_all(self.instances.values())
@@ -474,6 +649,11 @@ class Master:
             self.initialize()
             for _ in range(stop_ns // self.step_ns):
                 self.step()
+        except KeyboardInterrupt:
+            # Ctrl-C (or SIGTERM turned into it by the CLI): observers still get on_stop in
+            # close(), so a log is finished and valid up to the last complete macro step.
+            self.interrupted = True
+            raise
         finally:
             self.close()
         return self

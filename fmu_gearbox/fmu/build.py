@@ -32,7 +32,8 @@ FIXED_FMUS = {
     "ManeuverKinematics": ("fmu_gearbox.fmu.maneuver", "ManeuverSlave"),
 }
 # What systems/ needs (fmu-gearbox build --all).
-SYSTEM_GEARSETS = ("peng2022-loop", "guo2014-pg-b")
+SYSTEM_GEARSETS = ("peng2022-loop", "hdbt450", "guo2014-pg-b", "guo2014-pg-a", "romax-f-stage1", "romax-f-stage2",
+                   "romax-nf-stage1", "romax-nf-stage2")
 
 REQUIREMENTS = """# Python packages the host process needs for this FMU (pythonfmu deploy -f X.fmu).
 # The FMU imports the fmu_gearbox package itself: install it too, e.g. pip install <path to fmu-gearbox>.

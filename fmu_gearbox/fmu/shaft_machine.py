@@ -128,6 +128,13 @@ class ShaftMachineSlave(SafeSlave):
             self._port_inputs = [("shaft_torque_Nm", f"{PORT}.torque_in")]
         else:
             self._port_inputs = [("shaft_angle_rad", f"{PORT}.angle_in"), ("shaft_speed_rad_s", f"{PORT}.speed_in")]
+        # The outputs at t = 0 are those of the inputs set before initialization (start values of
+        # a parameter set), not of zero inputs: otherwise a pre-stretched coupling whose damper
+        # sees speed_in = 0 hands its neighbour a torque jolt in the first step (measured: 13x the
+        # operating torque on the nuclear pump shaft).
+        inputs = {key: v[name] for key, name in self._inputs}
+        inputs.update({key: v[name] for key, name in self._port_inputs})
+        self.model.set_inputs(inputs)
         self.publish()
 
     # -- stepping ---------------------------------------------------------------------------------

@@ -137,6 +137,18 @@ class SafeSlave(Fmi2Slave):
     def error(self, message: str) -> None:
         self.log(message, status=Fmi2Status.error)
 
+    def enter_initialization_mode(self):
+        # Outputs are valid in initialization mode too: a master may read them there and hand
+        # them to its neighbours' inputs before exitInitializationMode (libcosim does; measured:
+        # with start values instead the helicopter_loop started with a 13 N m sun-torque jolt in
+        # libcosim only, 0.25 relative difference to this project's master).  So the model is
+        # built now from the parameters and inputs set so far, and again at the exit with the
+        # final ones; a problem now is not reported yet (a later setter may still fix it).
+        try:
+            self.setup()
+        except Exception:  # noqa: BLE001 - reported by exit_initialization_mode if it persists
+            pass
+
     def exit_initialization_mode(self):
         try:
             self.setup()

@@ -19,7 +19,7 @@ means power flows into the body the torque acts on.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
 REAL, INTEGER, BOOLEAN, STRING = "Real", "Integer", "Boolean", "String"
@@ -71,9 +71,12 @@ def port_variables(port: str, what: str, causalities: Sequence[str] = ("torque",
         real(f"{port}.speed_in", INPUT, f"{what}: speed of the connected body (speed causality)", "rad/s"),
         real(f"{port}.angle", OUTPUT, f"{what}: angle of the member", "rad"),
         real(f"{port}.speed", OUTPUT, f"{what}: speed of the member", "rad/s"),
-        real(f"{port}.torque", OUTPUT,
-             f"{what}: torque of the port's coupling on the connected body (speed causality), or the applied "
-             f"torque echoed (torque causality)", "N.m"),
+        # In torque causality this output echoes torque_in: direct feedthrough, declared so that a
+        # master finds the algebraic loop an echo-to-input connection makes (cosim/loops.py).
+        replace(real(f"{port}.torque", OUTPUT,
+                     f"{what}: torque of the port's coupling on the connected body (speed causality), or the "
+                     f"applied torque echoed (torque causality)", "N.m"),
+                depends_on=(f"{port}.torque_in",)),
     ]
 
 

@@ -140,6 +140,9 @@ MOTOR_SECTION = Section("motor", (
           "control)", default=5.0, minimum=0.0),
     Field("ki_Nm_per_rad", FLOAT, "N m/rad", "Integral gain of the speed controller (0: P control only)",
           default=50.0, minimum=0.0),
+    Field("initial_torque_Nm", FLOAT, "N m", "Start value of the speed controller's integrator: the torque "
+          "the drive delivers at t = 0 without a speed error (a drive started at its operating point)",
+          default=0.0),
     Field("ripple_amplitude", FLOAT, "-", "Torque ripple amplitude a as a fraction of the electromagnetic "
           "torque: T_ripple = a T_em sin(h angle)", default=0.0, minimum=0.0, maximum=1.0),
     Field("ripple_order", INT, "-", "Torque ripple order h (cycles per revolution)", default=6, minimum=1,
@@ -272,6 +275,7 @@ class MotorParameters(_Parameters):
     control: str = "speed"
     kp_Nms_per_rad: float = 5.0
     ki_Nm_per_rad: float = 50.0
+    initial_torque_Nm: float = 0.0
     ripple_amplitude: float = 0.0
     ripple_order: int = 6
     efficiency: float = 0.95
@@ -477,8 +481,11 @@ class _ShaftBody:
         """Back to t = 0: initial angle and speed, zero integrator and energies, default inputs."""
         self.time_s = 0.0
         self._y = [self.params.initial_angle_rad, self.params.initial_speed_rad_s, 0.0, 0.0, 0.0] + \
-            [0.0] * len(self.extra_states)
+            list(self.initial_extra_states())
         self._u = tuple(self.default_inputs().values())
+
+    def initial_extra_states(self) -> tuple[float, ...]:
+        return (0.0,) * len(self.extra_states)
 
     def get_state(self) -> np.ndarray:
         """The complete state (time, integrated states, held inputs): set_state continues bit-exactly."""
@@ -656,6 +663,10 @@ class Motor(_ShaftBody):
         self._a, self._h = p.ripple_amplitude, float(p.ripple_order)
         self._eta = p.efficiency
         super().__init__(p)
+
+    def initial_extra_states(self) -> tuple[float, ...]:
+        # the integrator starts at the operating torque (speed control only: in torque control it is unused)
+        return (self.params.initial_torque_Nm if self._speed_control else 0.0, 0.0)
 
     def default_inputs(self) -> dict[str, float]:
         """Zero commands and port inputs, except the speed command: the initial speed."""

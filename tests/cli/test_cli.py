@@ -313,7 +313,7 @@ def test_params_lists_derived_values(capsys):
 
 
 def test_demo_writes_report(capsys, tmp_path):
-    code, out, err = run(capsys, "demo", "--out", str(tmp_path / "demo"))
+    code, out, err = run(capsys, "demo", "--no-cosim", "--out", str(tmp_path / "demo"))
     assert (code, err) == (0, "")
     report = json.loads((tmp_path / "demo" / "report.json").read_text())
     assert set(report) == {"gearset", "kinematics", "modal_at_rest", "modal_at_speed", "simulation"}

@@ -3,6 +3,7 @@ systems/, so the systems' ``../../exports/<name>.fmu`` sources resolve as in the
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -11,17 +12,22 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture(scope="session")
-def lab(tmp_path_factory):
-    from fmu_gearbox.fmu.build import build_fixed, build_gearbox
+def build_lab(root: Path) -> Path:
+    """Build the FMUs into root/exports and copy systems/ next to them; returns root."""
+    from fmu_gearbox.fmu.build import build_all
 
-    root = tmp_path_factory.mktemp("lab")
-    exports = root / "exports"
-    build_gearbox("peng2022-loop", exports)
-    for name in ("Motor", "Rotor", "ManeuverKinematics"):
-        build_fixed(name, exports)
+    build_all(root / "exports")
     shutil.copytree(ROOT / "systems", root / "systems", ignore=shutil.ignore_patterns("*.md"))
     return root
+
+
+@pytest.fixture(scope="session")
+def lab(tmp_path_factory):
+    # test_fmu_cases.py builds one lab and hands it to every case's process through this variable
+    shared = os.environ.get("FMU_GEARBOX_LAB")
+    if shared:
+        return Path(shared)
+    return build_lab(tmp_path_factory.mktemp("lab"))
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from fmu_gearbox.cosim.ssp import (Component, Connection, SystemDescription, check, read_ssd, write_ssd)
-from fmu_gearbox.cosim.systems import helicopter_loop
+from fmu_gearbox.cosim.systems import SYSTEMS, helicopter_loop
 from fmu_gearbox.errors import ParameterError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -47,6 +47,13 @@ def test_committed_system_folder_is_up_to_date():
     # Regenerate with: python -c "from fmu_gearbox.cosim.systems import helicopter_loop;
     # from fmu_gearbox.cosim.ssp import write_ssd; write_ssd(helicopter_loop(), 'systems/helicopter_loop')"
     assert read_ssd(ROOT / "systems" / "helicopter_loop") == helicopter_loop()
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_every_shipped_system_on_disk_matches_its_description(name):
+    # regenerate: python -m fmu_gearbox.cosim.systems
+    assert read_ssd(ROOT / "systems" / name) == SYSTEMS[name]()
+    assert (ROOT / "systems" / name / "README.md").is_file()
 
 
 def test_written_files_use_the_ssp1_prefixes_and_full_connections(tmp_path):

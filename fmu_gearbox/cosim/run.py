@@ -1,0 +1,325 @@
+"""One co-simulation run of a shipped or user system: what ``fmu-gearbox run`` does.
+
+``run_system`` resolves the system (a folder with SystemStructure.ssd, or a name under
+``systems/``), applies ``--set`` overrides to its parameter sets, takes the experiment from (in
+rising precedence) the system's DefaultExperiment, the scenario file and the arguments, builds
+missing FMUs of ``exports/`` it knows how to build, runs the :class:`~.master.Master` with the
+scenario as manipulator and the MCAP logger and a progress bar as observers, and returns a
+:class:`RunOutcome` whose ``summary`` has the keys of ``fmu-gearbox simulate --json`` (computed
+from the written log by ``fmu_gearbox.review``) plus a ``run`` section.
+
+One run per process is the safe use of pythonfmu FMUs (see tests/cosim/test_fmu_cases.py):
+the CLI is one process per run and every sweep task starts a process of its own.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Mapping
+
+from ..errors import ParameterError
+from . import scenario as scenario_mod
+from . import ssp
+from .master import Master
+
+SYSTEMS_DIR = Path(__file__).resolve().parents[2] / "systems"
+DEFAULT_STEP_NS = 100_000
+
+
+@dataclass
+class RunOutcome:
+    """What a run produced: the summary document, the log file, counters."""
+    summary: dict
+    log: Path | None
+    steps: int
+    wall_time_s: float
+    simulated_s: float
+    algebraic_loops: list = field(default_factory=list)
+    rejected_steps: int = 0
+    interrupted: bool = False
+
+
+def systems_dir() -> Path:
+    """``systems/`` of the current directory if there is one, else the package checkout's."""
+    local = Path("systems")
+    return local if local.is_dir() else SYSTEMS_DIR
+
+
+def shipped_systems() -> list[tuple[str, str]]:
+    """(name, one-line description) of every system folder under systems/."""
+    out = []
+    for folder in sorted(p for p in systems_dir().iterdir() if (p / "SystemStructure.ssd").is_file()):
+        readme = folder / "README.md"
+        line = ""
+        if readme.is_file():
+            body = [l.strip() for l in readme.read_text().splitlines()[1:] if l.strip()]
+            line = body[0] if body else ""
+        out.append((folder.name, line))
+    return out
+
+
+def resolve_system(system: str | Path) -> Path:
+    """The folder (or .ssd/.ssp file) of a system given by path or by name under systems/."""
+    path = Path(system)
+    if path.exists():
+        return path
+    candidate = systems_dir() / str(system)
+    if candidate.exists():
+        return candidate
+    names = [n for n, _ in shipped_systems()]
+    close = difflib.get_close_matches(Path(str(system)).name, names, n=1, cutoff=0.5)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    raise ParameterError(f"system {system}: no such folder or file, and no system of that name in "
+                         f"{systems_dir()}{hint}; systems: {', '.join(names)}")
+
+
+def _parse_value(text: str, kind: str, where: str):
+    try:
+        if kind == "Real":
+            value = float(text)
+            if not math.isfinite(value):
+                raise ValueError
+            return value
+        if kind == "Integer":
+            return int(text)
+        if kind == "Boolean":
+            lowered = str(text).lower()
+            if lowered not in ("true", "false", "1", "0"):
+                raise ValueError
+            return lowered in ("true", "1")
+        return str(text)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{where}: {text!r} is not a valid {kind} value") from None
+
+
+def apply_sets(desc: ssp.SystemDescription, base_dir: Path, sets: Mapping[str, object]) -> ssp.SystemDescription:
+    """A copy of ``desc`` with ``{"instance.variable": value}`` written into the parameter sets;
+    names are checked against the FMUs' model descriptions (did-you-mean) and values typed."""
+    if not sets:
+        return desc
+    from fmpy import read_model_description
+
+    comps = {c.name: c for c in desc.components}
+    params = {c.name: dict(c.parameters) for c in desc.components}
+    problems = []
+    mds = {}
+    for key, value in sets.items():
+        where = f"--set {key}"
+        if "." not in key:
+            problems.append(f"{where}: must be instance.variable=value")
+            continue
+        inst, var = key.split(".", 1)
+        if inst not in comps:
+            close = difflib.get_close_matches(inst, list(comps), n=1)
+            problems.append(f"{where}: no component named {inst!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+            continue
+        path = ssp.fmu_path(comps[inst], base_dir)
+        if not path.is_file():
+            problems.append(f"{where}: FMU {path} of {inst!r} not found")
+            continue
+        md = mds.setdefault(inst, read_model_description(str(path)))
+        variables = {v.name: v for v in md.modelVariables}
+        if var not in variables:
+            close = difflib.get_close_matches(var, list(variables), n=1)
+            problems.append(f"{where}: {inst} has no variable {var!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+            continue
+        v = variables[var]
+        if v.causality not in ("parameter", "input"):
+            problems.append(f"{where}: a {v.causality}, not a parameter or input")
+            continue
+        try:
+            params[inst][var] = _parse_value(value, v.type, where) if isinstance(value, str) else value
+        except ParameterError as exc:
+            problems.append(str(exc))
+    if problems:
+        raise ParameterError(problems)
+    components = [dataclasses.replace(c, parameters=params[c.name]) for c in desc.components]
+    return dataclasses.replace(desc, components=components)
+
+
+def build_missing(desc: ssp.SystemDescription, base_dir: Path, quiet: bool = True) -> list[Path]:
+    """Build the components' FMUs that are missing and are ours to build (the fixed FMUs and
+    the PlanetaryGearbox of a preset); anything else is left to ssp.check's message."""
+    from ..fmu import build
+    from ..physics.params import preset_names
+
+    gearsets = {build.identifier("PlanetaryGearbox", name): name for name in preset_names()}
+    built = []
+    for comp in desc.components:
+        path = ssp.fmu_path(comp, base_dir)
+        if path.is_file():
+            continue
+        stem = path.stem
+        if stem in build.FIXED_FMUS:
+            if not quiet:
+                print(f"building missing {path} ...", flush=True)
+            built.append(build.build_fixed(stem, path.parent))
+        elif stem in gearsets:
+            if not quiet:
+                print(f"building missing {path} (gear set {gearsets[stem]}) ...", flush=True)
+            built.append(build.build_gearbox(gearsets[stem], path.parent))
+    return built
+
+
+class ProgressObserver:
+    """A tqdm bar of simulated time with the real-time factor; refreshed at most 5 times a second."""
+    variables: list = []
+
+    def __init__(self, stop_ns: int, label: str):
+        self.stop_ns, self.label = stop_ns, label
+        self.bar = None
+
+    def on_start(self, master) -> None:
+        from tqdm import tqdm
+
+        self.t0 = time.perf_counter()
+        self.bar = tqdm(total=self.stop_ns / 1e9, unit="s sim", desc=self.label, mininterval=0.2,
+                        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]")
+
+    def on_step(self, master, t_ns: int) -> None:
+        bar = self.bar
+        bar.n = t_ns / 1e9
+        now = time.perf_counter()
+        if now - bar.last_print_t >= bar.mininterval:
+            wall = now - self.t0
+            bar.set_postfix_str(f"RTF {bar.n / wall:.3g}" if wall > 0 else "", refresh=False)
+            bar.refresh()
+
+    def on_stop(self, master) -> None:
+        if self.bar is not None:
+            self.bar.n = master.time_ns / 1e9
+            self.bar.close()
+
+
+def _run_info(desc, system_path, scen, stop_ns, step_ns, algorithm, sets) -> dict:
+    import platform
+
+    from .. import __version__
+
+    versions = {"fmu_gearbox": __version__, "python": platform.python_version()}
+    for mod in ("fmpy", "numpy", "numba", "pythonfmu", "mcap"):
+        try:
+            versions[mod] = __import__(mod).__version__
+        except Exception:  # noqa: BLE001 - a version is informative only
+            versions[mod] = "unknown"
+    return {"system": desc.name, "system_path": str(system_path), "scenario": scen.name,
+            "stop_time_s": stop_ns / 1e9, "step_s": step_ns / 1e9, "algorithm": algorithm,
+            "sets": {k: v for k, v in sets.items()},
+            "events": [dataclasses.asdict(e) for e in scen.events], "versions": versions}
+
+
+def _attachments(desc, base_dir: Path, system_path: Path) -> list[tuple[str, bytes]]:
+    import zipfile
+
+    out = []
+    ssd = system_path / "SystemStructure.ssd" if system_path.is_dir() else system_path
+    if ssd.suffix == ".ssd" and ssd.is_file():
+        out.append(("SystemStructure.ssd", ssd.read_bytes()))
+    for comp in desc.components:
+        path = ssp.fmu_path(comp, base_dir)
+        with zipfile.ZipFile(path) as z:
+            out.append((f"{comp.name}/modelDescription.xml", z.read("modelDescription.xml")))
+            for name in z.namelist():
+                if name.endswith("gearset.toml"):
+                    out.append((f"{comp.name}/gearset.toml", z.read(name)))
+    return out
+
+
+def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenario | None = None,
+               stop_time_s: float | None = None, step_s: float | None = None,
+               sets: Mapping[str, object] | None = None, out: str | Path | None = None,
+               quiet: bool = True, algorithm: str | None = None, max_retries: int | None = None,
+               observers: Iterable = (), build: bool = True, log: bool = True) -> RunOutcome:
+    """Run one system; see the module docstring.  ``out``: the MCAP log (default
+    ``runs/<system>.mcap``); ``log=False`` writes none (the summary then has the ``run`` section
+    only).  Raises ParameterError for a bad system, scenario or setting (before anything runs)
+    and SimulationError for a failing FMU."""
+    system_path = resolve_system(system)
+    desc = ssp.read_ssd(system_path)
+    base_dir = system_path if system_path.is_dir() else system_path.parent
+    if isinstance(scenario, scenario_mod.Scenario) or scenario is None:
+        scen = scenario or scenario_mod.Scenario()
+    else:
+        scen = scenario_mod.load(scenario)
+    if build:
+        build_missing(desc, base_dir, quiet)
+    sets = dict(sets or {})
+    desc = apply_sets(desc, base_dir, sets)
+
+    step_ns = (scenario_mod.seconds_to_ns(step_s, "--step") if step_s is not None
+               else scen.step_ns or desc.step_size_ns or DEFAULT_STEP_NS)
+    stop_ns = (scenario_mod.seconds_to_ns(stop_time_s, "--stop-time") if stop_time_s is not None
+               else scen.stop_time_ns if scen.stop_time_ns is not None else desc.stop_time_ns)
+    if step_ns <= 0:
+        raise ParameterError("--step: must be > 0")
+    if stop_ns is None:
+        raise ParameterError(f"system {desc.name}: no stop time in its DefaultExperiment or the scenario; give --stop-time")
+    stop_ns = -(-stop_ns // step_ns) * step_ns      # whole steps, rounded up
+    algorithm = algorithm or scen.algorithm or "jacobi"
+    retries = max_retries if max_retries is not None else (scen.max_retries or 0)
+
+    from .systems import GAUSS_SEIDEL_ORDER
+    order = GAUSS_SEIDEL_ORDER.get(desc.name) if algorithm == "gauss_seidel" else None
+    master = Master(desc, base_dir, step_ns, algorithm=algorithm, step_multiples=scen.step_multiples or None,
+                    order=order, max_retries=retries)
+    manipulator = scenario_mod.ScenarioManipulator(scen)
+    master.add_manipulator(manipulator)
+    master.add_observer(_ScenarioCheck(manipulator))   # first: refuse a bad scenario before any log exists
+    log_path = None
+    if log:
+        from ..runlog import McapLogger
+
+        log_path = Path(out) if out is not None else Path("runs") / f"{desc.name}.mcap"
+        log_path.parent.mkdir(parents=True, exist_ok=True)
+        info = _run_info(desc, system_path, scen, stop_ns, step_ns, algorithm, sets)
+        master.add_observer(McapLogger(log_path, run_info=info, attachments=_attachments(desc, base_dir, system_path)))
+    for obs in observers:
+        master.add_observer(obs)
+    if not quiet:
+        master.add_observer(ProgressObserver(stop_ns, desc.name))
+    t0 = time.perf_counter()
+    try:
+        master.run(stop_ns)
+    except KeyboardInterrupt:
+        pass   # the log is finished (observers' on_stop ran); the outcome says interrupted
+    wall = time.perf_counter() - t0
+    summary: dict = {}
+    if log_path is not None and master.step_count > 0:
+        from ..review import summarize_file
+        summary = summarize_file(log_path)
+    summary["run"] = {"system": desc.name, "scenario": scen.name, "algorithm": algorithm,
+                      "step_s": step_ns / 1e9, "stop_time_s": master.time_ns / 1e9, "steps": master.step_count,
+                      "wall_time_s": wall, "real_time_factor": (master.time_ns / 1e9) / wall if wall > 0 else None,
+                      "algebraic_loops": [" -> ".join(l + l[:1]) for l in master.loops],
+                      "rejected_steps": master.rejected_steps, "interrupted": master.interrupted,
+                      "events_applied": len(manipulator.applied), "log": str(log_path) if log_path else None}
+    return RunOutcome(summary, log_path, master.step_count, wall, master.time_ns / 1e9, master.loops,
+                      master.rejected_steps, master.interrupted)
+
+
+class _ScenarioCheck:
+    """Checks the scenario's targets once the FMUs exist (before initialization)."""
+    variables: list = []
+
+    def __init__(self, manipulator):
+        self.manipulator = manipulator
+
+    def select(self, master):
+        problems = self.manipulator.check(master)
+        if problems:
+            raise ParameterError(problems)
+        return []
+
+    def on_start(self, master) -> None:
+        pass
+
+    def on_step(self, master, t_ns) -> None:
+        pass
+
+    def on_stop(self, master) -> None:
+        pass

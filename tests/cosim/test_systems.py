@@ -1,0 +1,172 @@
+"""The shipped systems, run through `run_system` in child processes (cosim/isolated.py): every
+system runs, power balances, seed 001's phasing claims on the compound, seed 000's gravity line
+on the wind turbine, scenario events, the `run` and `systems` commands."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fmu_gearbox.cosim.isolated import run_series
+from fmu_gearbox.cosim.systems import SYSTEMS
+from fmu_gearbox.errors import ParameterError
+
+
+def _sys(lab, name):
+    return lab / "systems" / name
+
+
+@pytest.mark.parametrize("name", sorted(SYSTEMS))
+def test_every_shipped_system_runs_and_its_speeds_hold(lab, name):
+    desc = SYSTEMS[name]()
+    gearboxes = [c.name for c in desc.components if "PlanetaryGearbox" in c.source]
+    variables = [(g, f"{m}.speed") for g in gearboxes for m in ("sun", "carrier")]
+    t, s, summary = run_series(_sys(lab, name), variables, stop_time_s=0.005)
+    assert summary["run"]["steps"] == round(0.005e9 / desc.step_size_ns)
+    for key, values in s.items():
+        assert np.all(np.isfinite(values)), key
+        # the operating speed is held on average over the second half of the first 5 ms: no
+        # start-up jolt (light members vibrate: the compound's stage-2 carrier by +-10 % on its
+        # rotor shaft, so single samples are not checked)
+        assert np.mean(values[len(values) // 2:]) == pytest.approx(values[0], rel=0.02), key
+
+
+POWER = {"helicopter_loop": ("motor", "rotor"), "nuclear_pump": ("motor", "pump"),
+         "helicopter_compound_factorising": ("motor", "rotor")}
+
+
+@pytest.mark.parametrize("name", sorted(POWER))
+def test_motor_power_equals_load_power_plus_losses_within_1_percent(lab, name):
+    motor, load = POWER[name]
+    t, s, _ = run_series(_sys(lab, name), [(motor, "mechanical_power"), (load, "aerodynamic_power"),
+                                           (motor, "kinetic_energy"), (load, "kinetic_energy")],
+                         stop_time_s=0.05)
+    half = t >= 0.025
+    p_in = np.mean(s[f"{motor}.mechanical_power"][half])
+    p_out = -np.mean(s[f"{load}.aerodynamic_power"][half])
+    assert p_in > 0 and p_out > 0
+    assert abs(p_in - p_out) / p_in < 0.01, (p_in, p_out)
+
+
+def _line_amplitude(t, y, f):
+    """Hann-windowed amplitude of y at the bins next to f [Hz] (complex y: f is signed)."""
+    y = y - np.mean(y)
+    w = np.hanning(len(y))
+    spec = np.fft.fft(y * w) / np.sum(w) * (1 if np.iscomplexobj(y) else 2)
+    i = int(np.argmin(np.abs(np.fft.fftfreq(len(y), t[1] - t[0]) - f)))
+    return float(np.max(np.abs(spec[i - 1:i + 2])))
+
+
+def test_seed001_factorising_has_torsional_te_and_non_factorising_net_ring_force_at_the_mesh_order(lab):
+    """Seed 001: with 56/20/96 on 4 planets (56 mod 4 = 0) the planets mesh in phase, the
+    torsional excitations add and the net radial force cancels; with 55/21/97 (55 mod 4 = 3)
+    it is the other way round.  Stage 1, mesh order, after a 10 ms settling time."""
+    out = {}
+    meshes = [("stage1", f"ring_planet[{n}].force") for n in range(1, 5)]
+    for variant in ("factorising", "non_factorising"):
+        t, s, _ = run_series(_sys(lab, f"helicopter_compound_{variant}"),
+                             [("stage1", "te_sun_to_carrier"), ("stage1", "carrier.angle"),
+                              ("stage1", "mesh_frequency")] + meshes, stop_time_s=0.05)
+        keep = t >= 0.01
+        t = t[keep]
+        f_m = float(s["stage1.mesh_frequency"][-1])
+        # net force of the planets on the ring: each ring-planet force along its planet's
+        # direction (equally spaced), turned from the carrier frame into the housing frame
+        psi = 2 * np.pi * np.arange(4) / 4
+        net = sum(s[f"stage1.{m}"][keep] * np.exp(1j * p) for (_, m), p in zip(meshes, psi))
+        net = net * np.exp(1j * s["stage1.carrier.angle"][keep])
+        ring = max(_line_amplitude(t, net, f_m), _line_amplitude(t, net, -f_m))
+        out[variant] = (_line_amplitude(t, s["stage1.te_sun_to_carrier"][keep], f_m), ring)
+    (te_f, ring_f), (te_nf, ring_nf) = out["factorising"], out["non_factorising"]
+    assert te_f > 100 * te_nf, out       # compound torsional TE at the mesh order
+    assert ring_nf > 100 * ring_f, out   # net radial force on the ring at the mesh order
+    assert ring_nf > 100.0, out          # [N]: a real line, not round-off
+
+
+def test_wind_turbine_gravity_gives_a_planet_bearing_line_at_the_carrier_frequency(lab, tmp_path):
+    """Gravity turns in the carrier frame once per carrier revolution, so each planet's radial
+    bearing force carries m_p g cos(tilt) at the carrier frequency; without gravity it does not."""
+    from fmu_gearbox.physics.params import load_gearset
+
+    no_gravity = tmp_path / "no_gravity.toml"
+    no_gravity.write_text("".join(f'[[event]]\ntime_s = 0.0\nset = "gearbox.gravity_{c}"\nvalue = 0.0\n\n' for c in "xyz"))
+    amplitude = {}
+    for label, scenario in (("gravity", None), ("none", str(no_gravity))):
+        t, s, _ = run_series(_sys(lab, "wind_turbine_gravity_pg_b"),
+                             [("gearbox", "planet[1].bearing_radial"), ("gearbox", "carrier.angle")],
+                             stop_time_s=2.4, scenario=scenario)
+        keep = t > 0.2
+        th, y = s["gearbox.carrier.angle"][keep], s["gearbox.planet[1].bearing_radial"][keep]
+        assert th[-1] - th[0] > 2 * np.pi       # at least one carrier revolution
+        basis = np.column_stack([np.ones_like(th), np.cos(th), np.sin(th)])
+        coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+        amplitude[label] = float(np.hypot(coef[1], coef[2]))
+    planet = load_gearset("guo2014-pg-b").members["planet"]
+    expected = planet.mass_kg * 9.80665 * np.cos(np.radians(5.0))
+    assert amplitude["gravity"] == pytest.approx(expected, rel=0.02), amplitude
+    assert amplitude["none"] < 0.01 * expected, amplitude
+
+
+def test_a_scenario_event_changes_an_input_from_its_time_on(lab, tmp_path):
+    scen = tmp_path / "collective.toml"
+    scen.write_text('[experiment]\nstop_time_s = 0.02\n\n[[event]]\ntime_s = 0.01\nset = "rotor.collective"\nvalue = 0.2\n')
+    t, s, summary = run_series(_sys(lab, "helicopter_loop"), [("rotor", "aerodynamic_torque")], scenario=str(scen))
+    q = s["rotor.aerodynamic_torque"]
+    assert summary["run"]["stop_time_s"] == pytest.approx(0.02)
+    before, after = q[(t > 0.005) & (t <= 0.01)], q[t > 0.0101]
+    assert np.ptp(before) < 0.05 * np.mean(np.abs(before))
+    assert np.mean(np.abs(after)) > 1.05 * np.mean(np.abs(before))
+
+
+def test_a_scenario_naming_an_unknown_variable_is_refused_with_a_suggestion(lab, tmp_path):
+    scen = tmp_path / "typo.toml"
+    scen.write_text('[[event]]\ntime_s = 0.0\nset = "rotor.colective"\nvalue = 0.2\n')
+    with pytest.raises(ParameterError, match=r"rotor has no variable 'colective' \(did you mean 'collective'\?\)"):
+        run_series(_sys(lab, "helicopter_loop"), [], scenario=str(scen), stop_time_s=0.001)
+
+
+def _cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "fmu_gearbox.cli.main", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_run_and_systems_commands(lab):
+    listing = _cli("systems", cwd=lab)
+    assert listing.returncode == 0
+    for name in SYSTEMS:
+        assert name in listing.stdout
+    run = _cli("run", "helicopter_loop", "--stop-time", "0.002", "--no-log", "--json", cwd=lab)
+    assert run.returncode == 0, run.stderr
+    doc = json.loads(run.stdout)
+    assert doc["run"]["steps"] == 20 and doc["run"]["algebraic_loops"] == []
+    bad = _cli("run", "helicopter_lop", cwd=lab)
+    assert bad.returncode == 2 and "did you mean 'helicopter_loop'" in bad.stderr
+    bad = _cli("run", "helicopter_loop", "--set", "rotor.collective=abc", cwd=lab)
+    assert bad.returncode == 2 and "--set rotor.collective: 'abc' is not a valid Real value" in bad.stderr
+
+
+def test_run_builds_a_missing_fmu_first(lab, tmp_path):
+    import shutil
+
+    root = tmp_path / "fresh"
+    shutil.copytree(lab / "systems" / "helicopter_loop", root / "systems" / "helicopter_loop")
+    (root / "exports").mkdir()
+    for f in (lab / "exports").glob("*.fmu"):
+        if f.name != "Rotor.fmu":
+            shutil.copy(f, root / "exports" / f.name)
+    run = _cli("run", "helicopter_loop", "--stop-time", "0.001", "--no-log", cwd=root)
+    assert run.returncode == 0, run.stderr
+    assert "building missing" in run.stdout and (root / "exports" / "Rotor.fmu").is_file()
+
+
+def test_the_demo_runs_the_helicopter_loop_into_an_mcap_log_with_a_summary_and_a_plot(lab):
+    run = _cli("demo", "--stop-time", "0.01", "--log", "demo.mcap", "--out", "demo-out", cwd=lab)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert (lab / "demo.mcap").stat().st_size > 0 and (lab / "demo-out" / "loop.png").stat().st_size > 0
+    summary = json.loads((lab / "demo-out" / "run-summary.json").read_text())
+    assert summary["run"]["steps"] == 100 and 1.0 <= summary["lsc"]["overall"] < 1.05
+    assert "Foxglove" in run.stdout
