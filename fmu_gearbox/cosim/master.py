@@ -444,6 +444,7 @@ class Master:
             src.want(conn.start_connector)
             self.links.append(_Link(src, conn.start_connector, dst, conn.end_connector, conn.type,
                                     math.lcm(src.multiple, dst.multiple), conn.label()))
+        self._plan_feedthrough()
         fed = {(link.target.name, link.target_name) for link in self.links}
         for obs in self.observers:
             chosen = obs.select(self) if hasattr(obs, "select") else getattr(obs, "variables", ())
@@ -469,6 +470,7 @@ class Master:
             self._call(inst, "get outputs", inst.read_outputs)
         self._transfer(self.links)
         self._running = True
+        self._propagate_feedthrough()
         for obs in self.observers:
             obs.on_start(self)
         self._dispatch_logs()
@@ -489,6 +491,29 @@ class Master:
             if not changed:
                 return
         self.init_unsettled = True
+
+    def _plan_feedthrough(self) -> None:
+        """The links whose source output depends directly on an input (a junction's sum, a torque
+        echo), grouped by source instance in a topological order: after inputs are set, these
+        outputs are read again and handed on in the same communication point (no loop: checked
+        by _check_algebraic_loops; a loop is lagged by one step instead)."""
+        from .loops import feedthrough
+
+        by_source: dict[str, list[_Link]] = {}
+        for link in self.links:
+            ft = feedthrough(link.source.md).get(link.source_name)
+            if ft:
+                by_source.setdefault(link.source.name, []).append(link)
+        order = [n for n in gauss_seidel_order(self.system) if n in by_source]
+        self._feedthrough = [(self.instances[n], by_source[n]) for n in order]
+
+    def _propagate_feedthrough(self, due=None) -> None:
+        due_ids = None if due is None else {id(link) for link in due}
+        for inst, links in self._feedthrough:
+            links = [link for link in links if due_ids is None or id(link) in due_ids]
+            if links:
+                self._call(inst, "get outputs (feedthrough)", inst.read_outputs)
+                self._transfer(links)
 
     def _check_algebraic_loops(self) -> None:
         from .loops import algebraic_loops
@@ -585,6 +610,7 @@ class Master:
         for inst in insts:
             self._call(inst, "get outputs", inst.read_outputs)
         self._transfer(self.links)
+        self._propagate_feedthrough()
 
     def _free_states(self, insts, states) -> None:
         for inst, state in zip(insts, states):
@@ -609,7 +635,9 @@ class Master:
             for inst in self.instances.values():
                 if self.step_count % inst.multiple == 0:
                     self._call(inst, "get outputs", inst.read_outputs)
-            self._transfer([link for link in self.links if self.step_count % link.period == 0])
+            due_links = [link for link in self.links if self.step_count % link.period == 0]
+            self._transfer(due_links)
+            self._propagate_feedthrough(due_links)
         else:
             order, incoming = self._gs_plan()
             done = set()
@@ -626,7 +654,9 @@ class Master:
                     done.add(inst.name)
             self.step_count = next_count
             self.time_ns = self.step_count * self.step_ns
-            self._transfer([link for link in self.links if self.step_count % link.period == 0])
+            due_links = [link for link in self.links if self.step_count % link.period == 0]
+            self._transfer(due_links)
+            self._propagate_feedthrough(due_links)
         self._dispatch_logs()
         for obs in self.observers:
             obs.on_step(self, self.time_ns)

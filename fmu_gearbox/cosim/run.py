@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -151,7 +152,7 @@ def build_missing(desc: ssp.SystemDescription, base_dir: Path, quiet: bool = Tru
     gearsets = {build.identifier("PlanetaryGearbox", name): name for name in preset_names()}
     built = []
     for comp in desc.components:
-        path = ssp.fmu_path(comp, base_dir)
+        path = Path(os.path.normpath(ssp.fmu_path(comp, base_dir)))
         if path.is_file():
             continue
         stem = path.stem

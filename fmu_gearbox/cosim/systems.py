@@ -49,7 +49,7 @@ GAUSS_SEIDEL_ORDER = {"helicopter_loop": ["maneuver", "rotor", "gearbox", "motor
 BASE_MOTION = ("gravity", "angular_velocity", "angular_acceleration", "linear_acceleration")
 
 
-# The presets of seeds 001 and 004 give one mesh stiffness value (printed or the ISO estimate);
+# The presets of seeds 001, 003 and 004 give one mesh stiffness value (printed or the ISO estimate);
 # the seeds' claims are about the mesh-order excitation, so those systems run with the
 # rectangular (contact-ratio) waveform, as `fmu-gearbox demo` and the benchmarks do.
 MESH_ORDER_EXCITATION = {"mesh.sun_planet.model": "rectangular", "mesh.ring_planet.model": "rectangular"}
@@ -168,7 +168,7 @@ def _load(kind: str, speed: float, torque: float, inertia: float, stiffness: flo
     return {"shaft.causality": "speed", "kind": kind, "inertia_kgm2": inertia, coefficient: torque / speed ** 2,
             "shaft.coupling_stiffness": stiffness,
             "shaft.coupling_damping": 0.1 * 2 * math.sqrt(stiffness * inertia), **extra,
-            "initial_speed_rad_s": speed, "initial_angle_rad": start_angle - torque / stiffness,
+            "initial_speed_rad_s": speed, "initial_angle_rad": start_angle - math.copysign(torque, speed) / stiffness,
             "shaft.angle_in": start_angle, "shaft.speed_in": speed}
 
 
@@ -273,6 +273,84 @@ def wind_turbine_gravity(variant: str = "pg_b") -> SystemDescription:
                              stop_time_ns=1_000_000_000)
 
 
+EECS_OPERATING_POINTS = {"constant_torque": (2000.0, 600.0), "constant_power": (7000.0, 600.0 * 3000.0 / 7000.0)}
+
+
+def eecs_double_row(operating_point: str = "constant_torque", speed_rpm: float | None = None,
+                    load_torque_Nm: float | None = None) -> SystemDescription:
+    """seed 003 (EECS double-row stage): motor 1 drives both suns (one shaft), motor 2 is one body
+    with the joined rings, row P1's carrier is held, row P2's carrier drives the load.  With P1's
+    carrier held its ring turns at -(27/83) of the sun speed, so row P2 is a differential with
+    sun and ring turning (``nominal.fixed_member = ring`` at that frame speed) and its carrier
+    reverses at -0.1016 of the sun speed.  Two ShaftJunction FMUs sum the port torques on the
+    two shared shafts.  Operating points (seed 003 Sec. 3.1; the member the 600 N m acts on is
+    not stated, here the load on P2's carrier): 'constant_torque' 600 N m at 2000 rpm input,
+    'constant_power' the same power at 7000 rpm (600 N m x 3000 / 7000; the constant-torque
+    range ends at 3000 rpm; ``speed_rpm`` / ``load_torque_Nm`` give any other).  Motor 2 runs in torque control at 0 N m, so the joined rings pass
+    P2's ring reaction to P1 (a circulating power of 2.7 x the load power at these ratios)."""
+    n_s, t_load = EECS_OPERATING_POINTS[operating_point]
+    n_s = n_s if speed_rpm is None else speed_rpm            # other operating points: sweeps
+    t_load = t_load if load_torque_Nm is None else load_torque_Nm
+    z1, z2 = (27, 83), (27, 133)
+    n_r = -z1[0] / z1[1] * n_s
+    w_s, w_r = n_s * RPM, n_r * RPM
+    w_c2 = (z2[0] * w_s + z2[1] * w_r) / (z2[0] + z2[1])
+    t_ring = t_load * z2[1] / (z2[0] + z2[1])          # the ring torque row P1 passes to row P2
+    t_sun1, t_sun2 = t_ring * z1[0] / z1[1], -t_load * z2[0] / (z2[0] + z2[1])
+    t_motor1 = t_sun1 + t_sun2                          # = load power / sun speed
+    # The closed loop motor 1 - P1 - rings - P2 - motor 1 is the stiffest coupling problem of the
+    # shipped systems (measured: at H = 50 us it diverged within 20-40 ms with omega_c H = 0.125
+    # and 0.03 alike; at H = 25 us with omega_c H = 0.03 it holds its operating point), so
+    # the step is 25 us and the shaft couplings are (0.03 / H)^2 J, shared by the two ports.
+    step = 25.0e-6
+    j_motor1, j_motor2, j_load = 0.2, 0.5, 5.0
+    k_sun = coupling_stiffness(j_motor1, 4 * step) / 2
+    k_ring = coupling_stiffness(j_motor2, 4 * step) / 2
+    k_load = coupling_stiffness(member_inertia_kgm2("eecs-row2", "carrier"), step)
+    row1 = {**MESH_ORDER_EXCITATION, "sun.causality": "speed", "ring.causality": "speed", "carrier.causality": "fixed",
+            "sun.coupling_stiffness": k_sun, "ring.coupling_stiffness": k_ring,
+            "nominal.input_member": "sun", "nominal.speed_rpm": n_s, "nominal.output_torque_Nm": t_ring,
+            "sun.speed_in": w_s, "ring.speed_in": w_r}
+    row2 = {**MESH_ORDER_EXCITATION, "sun.causality": "speed", "ring.causality": "speed", "carrier.causality": "torque",
+            "sun.coupling_stiffness": k_sun, "ring.coupling_stiffness": k_ring,
+            "nominal.input_member": "sun", "nominal.speed_rpm": n_s - n_r, "nominal.output_torque_Nm": t_load,
+            "nominal.fixed_member": "ring", "nominal.frame_speed_rpm": n_r,
+            "sun.speed_in": w_s, "ring.speed_in": w_r, "carrier.torque_in": -math.copysign(t_load, w_c2)}
+    # Row P1 is loaded only through its two couplings: the joined rings start at the angle X
+    # that twists P1's ring coupling by the ring torque (the equilibrium is linear in X:
+    # one probe gives the slope), and both rows and motor 2 start there.
+    probe = 1.0e-3
+    slope = gearbox_start_outputs("eecs-row1", {**row1, "ring.angle_in": probe}, ["ring.torque"])["ring.torque"] / probe
+    x_ring = -t_ring / slope
+    row1["ring.angle_in"] = row2["ring.angle_in"] = x_ring
+    carrier0 = gearbox_start_angles("eecs-row2", row2)["carrier"]
+    components = [
+        _speed_motor(w_s, t_motor1, inertia=j_motor1, bandwidth=200.0, rated_torque=4.0 * max(abs(t_motor1), 100.0),
+                     rated_power=4.0 * abs(t_load * w_c2) + 50.0e3, **{"max_speed_rad_s": 1.2 * w_s}),
+        Component("motor2", exported("Motor"), {
+            "shaft.causality": "torque", "control": "torque", "torque_command": 0.0, "inertia_kgm2": j_motor2,
+            "rated_torque_Nm": 2.0 * t_ring, "rated_power_W": 2.0 * t_ring * abs(w_r) + 50.0e3,
+            "max_speed_rad_s": 1.2 * abs(w_r), "initial_speed_rad_s": w_r, "initial_angle_rad": x_ring}),
+        Component("sun_shaft", exported("ShaftJunction"), {"torque_in[1]": -t_sun1, "torque_in[2]": -t_sun2}),
+        Component("ring_shaft", exported("ShaftJunction"), {"torque_in[1]": -t_ring, "torque_in[2]": t_ring}),
+        Component("row1", exported("PlanetaryGearbox_eecs_row1"), row1),
+        Component("row2", exported("PlanetaryGearbox_eecs_row2"), row2),
+        Component("load", exported("Rotor"), _load("pump", w_c2, t_load, j_load, k_load, carrier0)),
+    ]
+    shaft = [("motor", "shaft", "sun_shaft", ("row1", "sun"), ("row2", "sun")),
+             ("motor2", "shaft", "ring_shaft", ("row1", "ring"), ("row2", "ring"))]
+    connections = []
+    for body, port, junction, *ports in shaft:
+        for i, (gearbox, member) in enumerate(ports, start=1):
+            connections += [Connection(body, f"{port}.angle", gearbox, f"{member}.angle_in"),
+                            Connection(body, f"{port}.speed", gearbox, f"{member}.speed_in"),
+                            Connection(gearbox, f"{member}.torque", junction, f"torque_in[{i}]")]
+        connections.append(Connection(junction, "torque", body, f"{port}.torque_in"))
+    connections += _shaft("row2", "carrier", "load", "shaft")
+    name = "eecs_double_row" if operating_point == "constant_torque" else "eecs_double_row_constant_power"
+    return SystemDescription(name, components, connections, step_size_ns=round(step * 1e9), stop_time_ns=50_000_000)
+
+
 SYSTEMS = {
     "helicopter_loop": helicopter_loop,
     "nuclear_pump": nuclear_pump,
@@ -280,14 +358,15 @@ SYSTEMS = {
     "helicopter_compound_non_factorising": lambda: helicopter_compound("non_factorising"),
     "wind_turbine_gravity_pg_b": lambda: wind_turbine_gravity("pg_b"),
     "wind_turbine_gravity_pg_a": lambda: wind_turbine_gravity("pg_a"),
+    "eecs_double_row": lambda: eecs_double_row("constant_torque"),
+    "eecs_double_row_constant_power": lambda: eecs_double_row("constant_power"),
 }
 
 
-def gearbox_start_angles(preset: str, parameters: dict) -> dict[str, float]:
-    """The port angles [rad] the PlanetaryGearbox FMU of ``preset`` reports at t = 0 with these
-    parameters (its static equilibrium at the nominal operating point), computed by the FMU's
-    own class in this process (no FMI call).  A neighbour's coupling is pre-stretched against
-    these angles, so the run starts without a torque jolt."""
+def gearbox_start_outputs(preset: str, parameters: dict, names) -> dict[str, float]:
+    """Outputs the PlanetaryGearbox FMU of ``preset`` reports at t = 0 with these parameters
+    (its static equilibrium at the nominal operating point), computed by the FMU's own class in
+    this process (no FMI call)."""
     import tempfile
     from pathlib import Path
 
@@ -297,13 +376,21 @@ def gearbox_start_angles(preset: str, parameters: dict) -> dict[str, float]:
     path, _label = resolve_source(preset)
     with tempfile.TemporaryDirectory() as tmp:
         (Path(tmp) / "gearset.toml").write_text(path.read_text())
-        slave = GearboxSlave(instance_name="start-angles", resources=tmp)
+        slave = GearboxSlave(instance_name="start-values", resources=tmp)
         for key, value in parameters.items():
             if key in slave.values:
                 slave.values[key] = value
         slave.setup()
         by_name = {var.name: vr for vr, var in slave.vars.items()}
-        return {port: float(slave.get_real([by_name[f"{port}.angle"]])[0]) for port in ("sun", "ring", "carrier")}
+        return {name: float(slave.get_real([by_name[name]])[0]) for name in names}
+
+
+def gearbox_start_angles(preset: str, parameters: dict) -> dict[str, float]:
+    """The port angles [rad] at t = 0 (gearbox_start_outputs).  A neighbour's coupling is
+    pre-stretched against these angles, so the run starts without a torque jolt."""
+    out = gearbox_start_outputs(preset, parameters, [f"{p}.angle" for p in ("sun", "ring", "carrier")])
+    return {name.split(".")[0]: value for name, value in out.items()}
+
 
 
 def write_all(root: str = "systems") -> None:

@@ -30,10 +30,11 @@ FIXED_FMUS = {
     "Motor": ("fmu_gearbox.fmu.motor", "MotorSlave"),
     "Rotor": ("fmu_gearbox.fmu.rotor", "RotorSlave"),
     "ManeuverKinematics": ("fmu_gearbox.fmu.maneuver", "ManeuverSlave"),
+    "ShaftJunction": ("fmu_gearbox.fmu.junction", "JunctionSlave"),
 }
 # What systems/ needs (fmu-gearbox build --all).
 SYSTEM_GEARSETS = ("peng2022-loop", "hdbt450", "guo2014-pg-b", "guo2014-pg-a", "romax-f-stage1", "romax-f-stage2",
-                   "romax-nf-stage1", "romax-nf-stage2")
+                   "romax-nf-stage1", "romax-nf-stage2", "eecs-row1", "eecs-row2")
 
 REQUIREMENTS = """# Python packages the host process needs for this FMU (pythonfmu deploy -f X.fmu).
 # The FMU imports the fmu_gearbox package itself: install it too, e.g. pip install <path to fmu-gearbox>.

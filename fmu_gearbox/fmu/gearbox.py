@@ -80,6 +80,11 @@ class GearboxSlave(SafeSlave):
                  "step size (mesh period)", "rpm", 1000.0),
             real("nominal.output_torque_Nm", PARAMETER, "load torque magnitude for the initial static "
                  "equilibrium", "N.m", 0.0, min=0.0),
+            Var("nominal.fixed_member", STRING, PARAMETER,
+                "a differential stage (no port fixed): the member the operating point is referred to "
+                "('' = the fixed port)", start=""),
+            real("nominal.frame_speed_rpm", PARAMETER, "a differential stage: speed of nominal.fixed_member "
+                 "(nominal.speed_rpm is then the input's speed relative to it)", "rpm", 0.0),
             Var("steps_per_mesh", INTEGER, PARAMETER, "internal steps per mesh period (at least)", start=64,
                 min=8, max=100000),
             Var("integrator", STRING, PARAMETER, "verlet or rk4", start="verlet"),
@@ -143,9 +148,22 @@ class GearboxSlave(SafeSlave):
                 problems.append(f"{port}.causality: must be one of {', '.join(PORT_CAUSALITIES)}, got {c!r}")
             kinds[port] = c
         fixed = [p for p, c in kinds.items() if c == "fixed"]
-        if not problems and len(fixed) != 1:
+        frame_member = self.values["nominal.fixed_member"]
+        if frame_member:
+            # a differential: no port is held; the operating point turns with frame_member
+            if frame_member not in PORTS:
+                problems.append(f"nominal.fixed_member: must be one of {', '.join(PORTS)} or '', got {frame_member!r}")
+            elif fixed:
+                problems.append(f"nominal.fixed_member: a differential stage has no fixed port, got "
+                                f"{', '.join(p + '.causality' for p in fixed)} = 'fixed'")
+            elif kinds[frame_member] != "speed":
+                problems.append(f"{frame_member}.causality: the member the differential is referred to "
+                                f"(nominal.fixed_member) must be in speed causality, got {kinds[frame_member]!r}")
+            fixed = [frame_member]
+        elif not problems and len(fixed) != 1:
             problems.append(f"sun.causality, ring.causality, carrier.causality: exactly one port must be 'fixed' "
-                            f"(the member held by the housing), got {len(fixed)}")
+                            f"(the member held by the housing), got {len(fixed)} (a differential stage: give "
+                            f"nominal.fixed_member)")
         if problems:
             raise ParameterError(problems)
         gs = load_gearset(self._document())
@@ -160,7 +178,10 @@ class GearboxSlave(SafeSlave):
                                     speed_rpm=float(self.values["nominal.speed_rpm"]),
                                     output_torque_Nm=float(self.values["nominal.output_torque_Nm"]),
                                     fixed_member=fixed[0], steps_per_mesh=int(self.values["steps_per_mesh"]),
-                                    integrator=self.values["integrator"], boundaries=bounds)
+                                    integrator=self.values["integrator"], boundaries=bounds,
+                                    frame_speed_rpm=float(self.values["nominal.frame_speed_rpm"]) if frame_member else 0.0,
+                                    reference_angles_rad={p: float(self.values[f"{p}.angle_in"])
+                                                          for p, c in kinds.items() if c == "speed"})
         self.sim = Simulator(gs, options, record=False)
         for j, port in enumerate(PORTS):
             damping = self.values[f"{port}.coupling_damping"]

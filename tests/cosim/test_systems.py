@@ -32,11 +32,11 @@ def test_every_shipped_system_runs_and_its_speeds_hold(lab, name):
         # the operating speed is held on average over the second half of the first 5 ms: no
         # start-up jolt (light members vibrate: the compound's stage-2 carrier by +-10 % on its
         # rotor shaft, so single samples are not checked)
-        assert np.mean(values[len(values) // 2:]) == pytest.approx(values[0], rel=0.02), key
+        assert np.mean(values[len(values) // 2:]) == pytest.approx(values[0], rel=0.02, abs=1e-3), key   # abs: a held carrier
 
 
 POWER = {"helicopter_loop": ("motor", "rotor"), "nuclear_pump": ("motor", "pump"),
-         "helicopter_compound_factorising": ("motor", "rotor")}
+         "helicopter_compound_factorising": ("motor", "rotor"), "eecs_double_row": ("motor", "load")}
 
 
 @pytest.mark.parametrize("name", sorted(POWER))
@@ -170,3 +170,22 @@ def test_the_demo_runs_the_helicopter_loop_into_an_mcap_log_with_a_summary_and_a
     summary = json.loads((lab / "demo-out" / "run-summary.json").read_text())
     assert summary["run"]["steps"] == 100 and 1.0 <= summary["lsc"]["overall"] < 1.05
     assert "Foxglove" in run.stdout
+
+
+def test_seed003_double_row_shares_its_shafts_through_the_junctions(lab):
+    """eecs_double_row: one motor shaft feeds both suns and the joined rings carry row P2's ring
+    reaction to row P1 (motor 2 at 0 N m): the junctions' sums equal the ports' torques (no
+    delay: feedthrough is propagated), and the ring torques of the two rows balance."""
+    t, s, summary = run_series(_sys(lab, "eecs_double_row"), [
+        ("row1", "sun.torque"), ("row2", "sun.torque"), ("sun_shaft", "torque"),
+        ("row1", "ring.torque"), ("row2", "ring.torque"), ("ring_shaft", "torque"),
+        ("row2", "carrier.speed"), ("motor", "shaft.speed")], stop_time_s=0.02)
+    assert summary["run"]["algebraic_loops"] == []
+    assert np.array_equal(s["sun_shaft.torque"], s["row1.sun.torque"] + s["row2.sun.torque"])
+    assert np.array_equal(s["ring_shaft.torque"], s["row1.ring.torque"] + s["row2.ring.torque"])
+    half = t >= 0.01
+    assert np.mean(s["row1.ring.torque"][half]) == pytest.approx(-600.0 * 133 / 160, rel=0.01)
+    assert abs(np.mean(s["ring_shaft.torque"][half])) < 0.01 * 600.0
+    # the differential: row P2's carrier reverses at (27 - 133 * 27 / 83) / 160 of the sun speed
+    ratio = (27 - 133 * 27 / 83) / 160
+    assert np.mean(s["row2.carrier.speed"][half]) == pytest.approx(ratio * np.mean(s["motor.shaft.speed"][half]), rel=1e-3)

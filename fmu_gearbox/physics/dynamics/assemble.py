@@ -128,10 +128,11 @@ def _sun_ring_phase(gs: GearSet) -> float:
     return float(st.default_sun_ring_phase(gs))
 
 
-def default_boundaries(gs: GearSet, kin: StageKinematics) -> dict[str, ShaftBoundary]:
-    """Input at speed through a shaft, output loaded by a torque, fixed member held."""
+def default_boundaries(gs: GearSet, kin: StageKinematics, turning_frame: bool = False) -> dict[str, ShaftBoundary]:
+    """Input at speed through a shaft, output loaded by a torque, fixed member held (driven at
+    the frame speed through a shaft when the operating point turns with a frame)."""
     return {kin.input_member: ShaftBoundary("speed"), kin.output_member: ShaftBoundary("torque"),
-            kin.fixed_member: ShaftBoundary("held")}
+            kin.fixed_member: ShaftBoundary("speed" if turning_frame else "held")}
 
 
 def _shaft_stiffness_Nm_per_rad(gs: GearSet, member: str) -> tuple[float, str]:
@@ -150,6 +151,17 @@ def assemble(gs: GearSet, options: SimulationOptions) -> tuple[KernelData, Stage
     options.check()
     kin = operating_point(gs, options.input_member, options.speed_rpm, options.fixed_member,
                           options.output_torque_Nm)
+    turning = options.frame_speed_rpm != 0.0
+    if turning:
+        # a turning frame adds the same speed to every member (Willis: the relative speeds, the
+        # torques and the mesh frequency do not change)
+        w_f = options.frame_speed_rpm * 2 * math.pi / 60
+        out = kin.output_member
+        torque = kin.torque_Nm
+        if (kin.omega[out] + w_f) * kin.omega[out] < 0.0:
+            # the load opposes the output's absolute rotation, which the frame has reversed
+            torque = {m: -t for m, t in torque.items()}
+        kin = replace(kin, omega={m: w + w_f for m, w in kin.omega.items()}, torque_Nm=torque)
     label = gs.params.origin
     n = gs.planets
     geo = gs.geometry
@@ -204,8 +216,12 @@ def assemble(gs: GearSet, options: SimulationOptions) -> tuple[KernelData, Stage
     P[L.P_HAS_TE] = 1.0 if np.any(ET != 0.0) else 0.0
 
     # Shaft boundaries.
-    bounds = default_boundaries(gs, kin)
+    bounds = default_boundaries(gs, kin, turning)
     bounds.update(options.boundaries)
+    if turning and bounds[kin.fixed_member].kind == "held":
+        from ...errors import ParameterError
+        raise ParameterError(f"boundary.{kin.fixed_member}: the member turns at frame_speed_rpm = "
+                             f"{options.frame_speed_rpm:g}; it cannot be held (give it a speed boundary)")
     C = np.zeros((3, L.N_C))
     MODE = np.zeros(3, dtype=np.int64)
     for j, member in enumerate(L.CENTRAL):

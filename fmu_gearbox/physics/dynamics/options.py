@@ -55,6 +55,13 @@ class SimulationOptions:
     ``input_member`` turns at ``speed_rpm`` (speed boundary), the member not fixed and not the
     input carries ``output_torque_Nm`` against its rotation (torque boundary), ``fixed_member``
     (default: the file's) is held.  ``boundaries`` overrides any of these per member.
+
+    ``frame_speed_rpm`` (a differential stage, e.g. seed 003's row P2 whose ring turns with row
+    P1's): the kinematically fixed member turns at this speed and the whole operating point with
+    it -- every member's speed is the fixed-member solution plus the frame speed, so
+    ``speed_rpm`` is the input's speed *relative to* the fixed member and the torques, the mesh
+    frequency and the static deflections are those of the fixed-member solution.  The fixed
+    member then needs a speed boundary (its default), not a held one.
     """
 
     input_member: str = "sun"
@@ -64,6 +71,11 @@ class SimulationOptions:
     steps_per_mesh: int = 64
     integrator: str = "verlet"   # "verlet" (one evaluation per step) | "rk4" (four)
     gravity_m_s2: Sequence[float] | str = "none"
+    frame_speed_rpm: float = 0.0
+    # start angles [rad] of the references of speed boundaries (the connected bodies' angles at
+    # t = 0): the static equilibrium sees the couplings twisted by them, so a stage loaded
+    # through two couplings (seed 003's row P1: sun and ring both on shafts) starts loaded
+    reference_angles_rad: Mapping[str, float] = field(default_factory=dict)
     boundaries: Mapping[str, ShaftBoundary] = field(default_factory=dict)
 
     def gravity_vector(self) -> tuple[float, float, float]:
@@ -83,6 +95,8 @@ class SimulationOptions:
         if not (math.isfinite(self.output_torque_Nm) and self.output_torque_Nm >= 0.0):
             problems.append(f"output_torque_Nm: must be a finite number >= 0 (a load magnitude), "
                             f"got {self.output_torque_Nm!r}")
+        if not (isinstance(self.frame_speed_rpm, (int, float)) and math.isfinite(self.frame_speed_rpm)):
+            problems.append(f"frame_speed_rpm: must be a finite number, got {self.frame_speed_rpm!r}")
         if not (isinstance(self.steps_per_mesh, int) and 8 <= self.steps_per_mesh <= 100000):
             problems.append(f"steps_per_mesh: must be an integer between 8 and 100000, got {self.steps_per_mesh!r}")
         if self.integrator not in INTEGRATORS:
@@ -95,6 +109,10 @@ class SimulationOptions:
             g = list(self.gravity_m_s2)
             if len(g) != 3 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in g):
                 problems.append(f"gravity: a vector must have 3 finite components (housing axes, m/s^2), got {g!r}")
+        for member, angle in self.reference_angles_rad.items():
+            if member not in MEMBERS or not (isinstance(angle, (int, float)) and math.isfinite(angle)):
+                problems.append(f"reference_angles_rad.{member}: a member ({', '.join(MEMBERS)}) and a finite "
+                                f"angle, got {angle!r}")
         for member, b in self.boundaries.items():
             if member not in MEMBERS:
                 problems.append(f"boundary.{member}: unknown member; expected one of {', '.join(MEMBERS)}")

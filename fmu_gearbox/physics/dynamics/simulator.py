@@ -281,7 +281,7 @@ class Simulator:
         v = np.zeros(nq)
         v[2], v[5], v[8] = k.omega["carrier"], k.omega["ring"], k.omega["sun"]
         v[11::3] = k.omega["planet"] - k.omega["carrier"]
-        tref = np.zeros(3)
+        tref = np.array([float(self.options.reference_angles_rad.get(m, 0.0)) for m in L.CENTRAL])
         data = self.data.mean_linear()
         U = self.default_inputs
         q = np.zeros(nq)
