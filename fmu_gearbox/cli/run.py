@@ -15,8 +15,6 @@ printed: load sharing, mesh forces, contact, power (--json: the keys of `fmu-gea
 
 from __future__ import annotations
 
-import signal
-
 from ..errors import ParameterError
 from .common import print_json
 
@@ -29,6 +27,8 @@ def add_arguments(p) -> None:
     p.add_argument("--algorithm", choices=("jacobi", "gauss_seidel"), help="co-simulation algorithm [default: jacobi]")
     p.add_argument("--max-retries", type=int, metavar="N",
                    help="halve a step an FMU discards up to N times (jacobi, FMU state) [default: 0]")
+    p.add_argument("--extrapolate", action="store_true", default=None,
+                   help="first-order input extrapolation (jacobi; speed ports' angles excepted)")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="INSTANCE.NAME=VALUE",
                    help="parameter or start value of an input of one component (repeatable)")
     p.add_argument("--out", metavar="FILE.mcap", help="the run's MCAP log [default: runs/<system>.mcap]")
@@ -47,22 +47,16 @@ def parse_sets(items) -> dict[str, str]:
     return sets
 
 
-def _sigterm(_signum, _frame):
-    raise KeyboardInterrupt   # the master finishes the log on KeyboardInterrupt
-
-
 def run(args) -> int:
     from ..cosim.run import run_system
 
     args.hard_exit = True   # see cli/main.py
 
-    previous = signal.signal(signal.SIGTERM, _sigterm)
-    try:
-        outcome = run_system(args.system, scenario=args.scenario, stop_time_s=args.stop_time, step_s=args.step,
+    # Ctrl-C and SIGTERM: the master notes them and stops between two steps (Master.run)
+    outcome = run_system(args.system, scenario=args.scenario, stop_time_s=args.stop_time, step_s=args.step,
                              sets=parse_sets(args.sets), out=args.out, quiet=args.quiet or args.json,
-                             algorithm=args.algorithm, max_retries=args.max_retries, log=not args.no_log)
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+                             algorithm=args.algorithm, max_retries=args.max_retries, log=not args.no_log,
+                             extrapolation=args.extrapolate)
     if args.json:
         print_json(outcome.summary)
     else:

@@ -117,6 +117,8 @@ class _Link:
     type: str
     period: int
     label: str
+    extrapolate: bool = False           # first-order input extrapolation applies to this link
+    previous: float | None = None       # the source value at the previous transfer
 
 
 class _Instance:
@@ -315,7 +317,7 @@ class Master:
     def __init__(self, system: ssp.SystemDescription, base_dir: str | Path, step_ns: int,
                  algorithm: str = "jacobi", step_multiples: dict[str, int] | None = None,
                  fmu_dir: str | Path | None = None, order: Sequence[str] | None = None,
-                 max_retries: int = 0, algebraic_loops: str = "warn"):
+                 max_retries: int = 0, algebraic_loops: str = "warn", extrapolation: bool = False):
         problems = []
         if algorithm not in ALGORITHMS:
             problems.append(f"algorithm: must be one of {', '.join(ALGORITHMS)}, got {algorithm!r}")
@@ -337,6 +339,10 @@ class Master:
         elif max_retries and isinstance(step_ns, int) and step_ns % (1 << max_retries):
             problems.append(f"max_retries: the step {step_ns} ns halved {max_retries} times is not a whole "
                             f"number of nanoseconds")
+        if extrapolation and max_retries:
+            problems.append("extrapolation: not together with max_retries (a retried step has no straight line to follow)")
+        if extrapolation and algorithm != "jacobi":
+            problems.append("extrapolation: first-order input extrapolation is available with the jacobi algorithm only")
         if algebraic_loops not in ("warn", "error", "ignore"):
             problems.append(f"algebraic_loops: must be one of warn, error, ignore, got {algebraic_loops!r}")
         if order is not None and sorted(order) != sorted(names):
@@ -358,7 +364,7 @@ class Master:
         self.step_count = 0
         self.time_ns = 0
         self._running = False
-        self.max_retries, self.on_algebraic_loop = max_retries, algebraic_loops
+        self.max_retries, self.on_algebraic_loop, self.extrapolation = max_retries, algebraic_loops, extrapolation
         self.loops: list[list[str]] = []   # algebraic loops found at initialization
         self.rejected_steps = 0            # steps an FMU discarded and that were retried halved
         self.interrupted = False           # the run was stopped by KeyboardInterrupt (Ctrl-C)
@@ -442,8 +448,11 @@ class Master:
         for conn in self.system.connections:
             src, dst = self.instances[conn.start_element], self.instances[conn.end_element]
             src.want(conn.start_connector)
+            # a speed port's angle input is extrapolated by the FMU itself with its speed input
+            # (the shaft-port convention), so the master leaves it alone
+            extrapolate = self.extrapolation and conn.type == "Real" and not conn.end_connector.endswith(".angle_in")
             self.links.append(_Link(src, conn.start_connector, dst, conn.end_connector, conn.type,
-                                    math.lcm(src.multiple, dst.multiple), conn.label()))
+                                    math.lcm(src.multiple, dst.multiple), conn.label(), extrapolate))
         self._plan_feedthrough()
         fed = {(link.target.name, link.target_name) for link in self.links}
         for obs in self.observers:
@@ -469,6 +478,9 @@ class Master:
         for inst in self.instances.values():
             self._call(inst, "get outputs", inst.read_outputs)
         self._transfer(self.links)
+        for link in self.links:
+            if link.extrapolate:
+                link.previous = float(link.source.values[link.source_name])
         self._running = True
         self._propagate_feedthrough()
         for obs in self.observers:
@@ -538,15 +550,25 @@ class Master:
                         for status, text in messages:
                             obs.on_log(self, inst.name, status, text)
 
-    def _transfer(self, links) -> None:
+    def _transfer(self, links, extrapolate: bool = False) -> None:
         """Hand the links' source values to their targets: one setter call per target FMU and
         type (a pythonfmu setter call costs ~30 us: one per connection was the largest single
-        cost of a helicopter_loop step).  Overrides replace connected values."""
+        cost of a helicopter_loop step).  Overrides replace connected values.
+
+        ``extrapolate`` (Jacobi, option ``extrapolation``): an input is held over the target's
+        coming step, so instead of the last value y_k it gets the mean of the straight line
+        through the last two transfers over that step, y_k + (y_k - y_{k-1}) h_target / (2 dt):
+        a linear input is then integrated exactly (zero-order hold: first order in h)."""
         batches: dict[str, tuple[_Instance, list, list]] = {}
         overrides = self.overrides
         for link in links:
             target = link.target
             value = link.source.values[link.source_name]
+            if extrapolate and link.extrapolate:
+                current = float(value)
+                if link.previous is not None:
+                    value = current + (current - link.previous) * (0.5 * target.multiple / link.period)
+                link.previous = current
             if overrides:
                 value = overrides.get((target.name, link.target_name), value)
             batch = batches.get(target.name)
@@ -636,7 +658,7 @@ class Master:
                 if self.step_count % inst.multiple == 0:
                     self._call(inst, "get outputs", inst.read_outputs)
             due_links = [link for link in self.links if self.step_count % link.period == 0]
-            self._transfer(due_links)
+            self._transfer(due_links, extrapolate=self.extrapolation)
             self._propagate_feedthrough(due_links)
         else:
             order, incoming = self._gs_plan()
@@ -675,18 +697,48 @@ class Master:
         if not isinstance(stop_ns, int) or stop_ns < 0 or stop_ns % self.step_ns:
             raise ParameterError(f"stop_ns: must be a non-negative integer multiple of the step "
                                  f"{self.step_ns} ns, got {stop_ns!r}")
+        previous = self._catch_stop_signals()
         try:
             self.initialize()
             for _ in range(stop_ns // self.step_ns):
                 self.step()
+                if self._stop_signal is not None:
+                    raise KeyboardInterrupt(f"signal {self._stop_signal}")
         except KeyboardInterrupt:
             # Ctrl-C (or SIGTERM turned into it by the CLI): observers still get on_stop in
             # close(), so a log is finished and valid up to the last complete macro step.
             self.interrupted = True
             raise
         finally:
+            self._restore_signals(previous)
             self.close()
         return self
+
+    # -- Ctrl-C / SIGTERM ----------------------------------------------------------------------------
+    # Python runs a signal handler between two bytecodes -- possibly inside an FMU's Python code
+    # called through pythonfmu, where a KeyboardInterrupt becomes fmi2Fatal and a lost run
+    # (measured: "doStep failed (status FATAL) ... KeyboardInterrupt").  So during a run the
+    # handlers only note the signal, and the master stops between two macro steps.
+    _stop_signal = None
+
+    def _catch_stop_signals(self):
+        import signal
+        import threading
+
+        self._stop_signal = None
+        if threading.current_thread() is not threading.main_thread():
+            return {}
+
+        def note(signum, _frame):
+            self._stop_signal = signum
+        return {sig: signal.signal(sig, note) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    @staticmethod
+    def _restore_signals(previous) -> None:
+        import signal
+
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
     def __enter__(self) -> "Master":
         return self

@@ -235,7 +235,8 @@ def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenar
                stop_time_s: float | None = None, step_s: float | None = None,
                sets: Mapping[str, object] | None = None, out: str | Path | None = None,
                quiet: bool = True, algorithm: str | None = None, max_retries: int | None = None,
-               observers: Iterable = (), build: bool = True, log: bool = True) -> RunOutcome:
+               observers: Iterable = (), build: bool = True, log: bool = True,
+               extrapolation: bool | None = None) -> RunOutcome:
     """Run one system; see the module docstring.  ``out``: the MCAP log (default
     ``runs/<system>.mcap``); ``log=False`` writes none (the summary then has the ``run`` section
     only).  Raises ParameterError for a bad system, scenario or setting (before anything runs)
@@ -266,8 +267,9 @@ def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenar
 
     from .systems import GAUSS_SEIDEL_ORDER
     order = GAUSS_SEIDEL_ORDER.get(desc.name) if algorithm == "gauss_seidel" else None
+    extrapolate = extrapolation if extrapolation is not None else bool(scen.extrapolation)
     master = Master(desc, base_dir, step_ns, algorithm=algorithm, step_multiples=scen.step_multiples or None,
-                    order=order, max_retries=retries)
+                    order=order, max_retries=retries, extrapolation=extrapolate)
     manipulator = scenario_mod.ScenarioManipulator(scen)
     master.add_manipulator(manipulator)
     master.add_observer(_ScenarioCheck(manipulator))   # first: refuse a bad scenario before any log exists
@@ -278,7 +280,9 @@ def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenar
         log_path = Path(out) if out is not None else Path("runs") / f"{desc.name}.mcap"
         log_path.parent.mkdir(parents=True, exist_ok=True)
         info = _run_info(desc, system_path, scen, stop_ns, step_ns, algorithm, sets)
-        master.add_observer(McapLogger(log_path, run_info=info, attachments=_attachments(desc, base_dir, system_path)))
+        # the master catches SIGINT/SIGTERM itself and stops between steps (Master.run)
+        master.add_observer(McapLogger(log_path, run_info=info, attachments=_attachments(desc, base_dir, system_path),
+                                       handle_sigterm=False))
     for obs in observers:
         master.add_observer(obs)
     if not quiet:
@@ -293,7 +297,7 @@ def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenar
     if log_path is not None and master.step_count > 0:
         from ..review import summarize_file
         summary = summarize_file(log_path)
-    summary["run"] = {"system": desc.name, "scenario": scen.name, "algorithm": algorithm,
+    summary["run"] = {"system": desc.name, "scenario": scen.name, "algorithm": algorithm, "extrapolation": extrapolate,
                       "step_s": step_ns / 1e9, "stop_time_s": master.time_ns / 1e9, "steps": master.step_count,
                       "wall_time_s": wall, "real_time_factor": (master.time_ns / 1e9) / wall if wall > 0 else None,
                       "algebraic_loops": [" -> ".join(l + l[:1]) for l in master.loops],

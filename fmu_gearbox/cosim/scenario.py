@@ -8,6 +8,7 @@ scenario says *what happens*)::
     step_s = 1e-4                # communication step, s
     algorithm = "jacobi"         # or "gauss_seidel"
     max_retries = 0              # halvings of a step an FMU discards (jacobi only)
+    extrapolation = false        # first-order input extrapolation (jacobi only)
     [experiment.step_multiples]  # an FMU that steps every m-th macro step
     maneuver = 10
 
@@ -41,7 +42,8 @@ from ..errors import ParameterError
 from ..physics.params import read_toml, read_toml_text
 from .master import ALGORITHMS
 
-_EXPERIMENT_KEYS = {"start_time_s", "stop_time_s", "step_s", "algorithm", "max_retries", "step_multiples"}
+_EXPERIMENT_KEYS = {"start_time_s", "stop_time_s", "step_s", "algorithm", "max_retries", "step_multiples",
+                    "extrapolation"}
 _EVENT_KEYS = {"time_s", "set", "value", "ramp_s"}
 
 
@@ -74,6 +76,7 @@ class Scenario:
     step_ns: int | None = None
     algorithm: str | None = None
     max_retries: int | None = None
+    extrapolation: bool | None = None
     step_multiples: dict[str, int] = field(default_factory=dict)
     events: tuple[Event, ...] = ()
 
@@ -111,6 +114,9 @@ def parse(doc: dict, label: str) -> Scenario:
     retries = exp.get("max_retries")
     if retries is not None and (not isinstance(retries, int) or retries < 0):
         problems.append(f"{label}: experiment.max_retries: must be an integer >= 0, got {retries!r}")
+    extrapolation = exp.get("extrapolation")
+    if extrapolation is not None and not isinstance(extrapolation, bool):
+        problems.append(f"{label}: experiment.extrapolation: must be true or false, got {extrapolation!r}")
     multiples = exp.get("step_multiples", {})
     if not isinstance(multiples, dict) or not all(isinstance(v, int) and v >= 1 for v in multiples.values()):
         problems.append(f"{label}: experiment.step_multiples: must map instance names to integers >= 1")
@@ -144,7 +150,7 @@ def parse(doc: dict, label: str) -> Scenario:
     if problems:
         raise ParameterError(problems)
     events.sort(key=lambda e: e.time_ns)   # stable: same-time events keep their file order
-    return Scenario(name=label, stop_time_ns=stop, step_ns=step, algorithm=algorithm, max_retries=retries,
+    return Scenario(name=label, stop_time_ns=stop, step_ns=step, algorithm=algorithm, max_retries=retries, extrapolation=extrapolation,
                     step_multiples=dict(multiples), events=tuple(events))
 
 

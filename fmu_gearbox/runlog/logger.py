@@ -69,13 +69,16 @@ class McapLogger:
     ``decimation``: log every n-th communication step (1 = all).  ``plot_rate_hz``: rate of the
     per-sample plot channels and of /tf.  ``flush_interval_s``: wall-clock flush period (None:
     no timer, deterministic bytes).  ``batch_samples``: samples per batch message.
-    ``handle_sigterm``: while the run is logging, SIGTERM raises KeyboardInterrupt in the main
-    thread, so the master stops and the file is finished (the previous handler is restored).
+    ``handle_sigterm``: for a master that does not catch signals itself -- while the run is
+    logging, SIGTERM raises KeyboardInterrupt in the main thread, so the master stops and the
+    file is finished (the previous handler is restored).  This project's Master.run catches
+    SIGINT and SIGTERM and stops between two steps (an exception raised inside an FMU's Python
+    code would be its fmi2Fatal), so the default is off.
     """
 
     def __init__(self, path: str | Path, *, run_info: dict, attachments=(), decimation: int = 1,
                  plot_rate_hz: float = 1000.0, flush_interval_s: float | None = 1.0, batch_samples: int = 1000,
-                 frames: bool = True, handle_sigterm: bool = True, chunk_size: int = 1 << 20):
+                 frames: bool = True, handle_sigterm: bool = False, chunk_size: int = 1 << 20):
         problems = []
         if not isinstance(decimation, int) or decimation < 1:
             problems.append(f"decimation: must be an integer >= 1, got {decimation!r}")

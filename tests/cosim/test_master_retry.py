@@ -1,6 +1,7 @@
-"""Step rejection and retry of the master, on stand-in FMUs (no shared libraries): an FMU that
-discards steps longer than its limit makes the master restore every FMU's state and redo the
-step as halves; the result equals a run at the halved step."""
+"""Step rejection and retry, and first-order input extrapolation, of the master on stand-in
+FMUs (no shared libraries): an FMU that discards steps longer than its limit makes the master
+restore every FMU's state and redo the step as halves (the result equals a run at the halved
+step); an integrator fed by a clock integrates exactly with extrapolation."""
 
 from __future__ import annotations
 
@@ -130,3 +131,27 @@ def test_retries_run_out_with_the_same_error(fakes):
         _final(fakes, 1_000_000, 2_000_000, max_retries=2)
     m, _ = _final(fakes, 1_000_000, 2_000_000, max_retries=3)
     assert m.rejected_steps == 2 * (1 + 2 + 4)
+
+
+def test_first_order_extrapolation_integrates_a_linear_input_exactly(fakes):
+    """integrator' = clock = t.  Zero-order hold lags by t h / 2 (first order); extrapolating to
+    the middle of each coming step leaves only the first step's h^2 / 2 (no line yet)."""
+    _FakeInstance.LIMITS = {}
+    h, n = 1.0e-3, 40
+    for extrapolation, expected in ((False, lambda t: t * t / 2 - t * h / 2), (True, lambda t: t * t / 2 - h * h / 2)):
+        m = Master(fakes, ".", round(h * 1e9), extrapolation=extrapolation)
+        obs = TimeSeriesObserver([("integrator", "y")])
+        m.add_observer(obs)
+        m.run(n * round(h * 1e9))
+        for k, (t_ns, (y,)) in enumerate(zip(obs.times_ns, obs.values)):
+            if k >= 1:
+                assert y == pytest.approx(expected(t_ns / 1e9), rel=1e-12, abs=1e-15), (extrapolation, k)
+
+
+def test_extrapolation_is_refused_where_it_has_no_meaning(fakes):
+    from fmu_gearbox.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="extrapolation: first-order input extrapolation is available with the jacobi"):
+        Master(fakes, ".", 1_000_000, algorithm="gauss_seidel", extrapolation=True)
+    with pytest.raises(ParameterError, match="extrapolation: not together with max_retries"):
+        Master(fakes, ".", 1_000_000, max_retries=1, extrapolation=True)

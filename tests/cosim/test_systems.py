@@ -189,3 +189,25 @@ def test_seed003_double_row_shares_its_shafts_through_the_junctions(lab):
     # the differential: row P2's carrier reverses at (27 - 133 * 27 / 83) / 160 of the sun speed
     ratio = (27 - 133 * 27 / 83) / 160
     assert np.mean(s["row2.carrier.speed"][half]) == pytest.approx(ratio * np.mean(s["motor.shaft.speed"][half]), rel=1e-3)
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_an_interrupted_run_stops_cleanly_with_a_valid_log(lab, tmp_path, sig):
+    import signal
+    import time
+
+    from fmu_gearbox.review.reader import RunLog
+
+    log = tmp_path / "interrupted.mcap"
+    proc = subprocess.Popen([sys.executable, "-m", "fmu_gearbox.cli.main", "run", "helicopter_loop", "--stop-time", "5",
+                             "--out", str(log), "--quiet"], cwd=lab, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (log.exists() and log.stat().st_size > 100_000) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(getattr(signal, sig))
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-2000:]
+    assert "interrupted" in out
+    run = RunLog(log)
+    assert not run.truncated                     # finished and indexed, not merely flushed
+    assert run.metadata["run_end"]["interrupted"] == "true"
