@@ -13,7 +13,6 @@ labelled with the simplest order within max(1.5 bins, 0.5 %) of it.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 

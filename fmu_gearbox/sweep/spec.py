@@ -62,7 +62,6 @@ import math
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from ..errors import ParameterError
 

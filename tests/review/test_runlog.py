@@ -5,7 +5,6 @@ summary and spectrum against values computed here."""
 from __future__ import annotations
 
 import math
-import shutil
 
 import numpy as np
 import pytest

@@ -17,7 +17,6 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
 
 from fmu_gearbox.sweep import load_spec, run_sweep
 from fmu_gearbox.sweep.child import TEST_HOOK_ENV, run_in_child
