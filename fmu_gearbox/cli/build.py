@@ -1,7 +1,7 @@
 """Build FMUs (FMI 2.0 co-simulation, pythonfmu) into a folder, default exports/.
 
 `--preset NAME` / `--params FILE` build the PlanetaryGearbox FMU of a gear set (one FMU per file:
-the number of planets fixes its variables); `--fmu Motor|Rotor|ManeuverKinematics` builds one of
+the number of planets fixes its variables); `--fmu Motor|Rotor|ManeuverKinematics|ShaftJunction` builds one of
 the fixed FMUs; `--all` builds everything systems/ needs.  Every FMU gets a complete
 modelDescription.xml (units, bounds, descriptions, model structure) and is validated with fmpy
 after the build; a validation problem fails the command (exit 1).
@@ -18,7 +18,7 @@ def add_arguments(p) -> None:
     p.add_argument("--preset", action="append", default=[], metavar="NAME", help="gear-set preset (repeatable)")
     p.add_argument("--params", action="append", default=[], metavar="FILE", help="gear-set TOML file (repeatable)")
     p.add_argument("--fmu", action="append", default=[], metavar="NAME",
-                   help="a fixed FMU: Motor, Rotor or ManeuverKinematics (repeatable)")
+                   help="a fixed FMU: Motor, Rotor, ManeuverKinematics or ShaftJunction (repeatable)")
     p.add_argument("--all", action="store_true", help="everything systems/ needs")
     p.add_argument("--out", default="exports", help="output folder")
     p.add_argument("--no-validate", action="store_true", help="skip the fmpy validation")
