@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Iterable, Mapping
 
 from ..errors import ParameterError
+from ..physics.schema import did_you_mean
 from . import scenario as scenario_mod
 from . import ssp
 from .master import Master
@@ -116,8 +117,7 @@ def apply_sets(desc: ssp.SystemDescription, base_dir: Path, sets: Mapping[str, o
             continue
         inst, var = key.split(".", 1)
         if inst not in comps:
-            close = difflib.get_close_matches(inst, list(comps), n=1)
-            problems.append(f"{where}: no component named {inst!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+            problems.append(f"{where}: no component named {inst!r}{did_you_mean(inst, comps)}")
             continue
         path = ssp.fmu_path(comps[inst], base_dir)
         if not path.is_file():
@@ -126,8 +126,7 @@ def apply_sets(desc: ssp.SystemDescription, base_dir: Path, sets: Mapping[str, o
         md = mds.setdefault(inst, read_model_description(str(path)))
         variables = {v.name: v for v in md.modelVariables}
         if var not in variables:
-            close = difflib.get_close_matches(var, list(variables), n=1)
-            problems.append(f"{where}: {inst} has no variable {var!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+            problems.append(f"{where}: {inst} has no variable {var!r}{did_you_mean(var, variables)}")
             continue
         v = variables[var]
         if v.causality not in ("parameter", "input"):
@@ -197,38 +196,11 @@ class ProgressObserver:
             self.bar.close()
 
 
-def _run_info(desc, system_path, scen, stop_ns, step_ns, algorithm, sets) -> dict:
-    import platform
-
-    from .. import __version__
-
-    versions = {"fmu_gearbox": __version__, "python": platform.python_version()}
-    for mod in ("fmpy", "numpy", "numba", "pythonfmu", "mcap"):
-        try:
-            versions[mod] = __import__(mod).__version__
-        except Exception:  # noqa: BLE001 - a version is informative only
-            versions[mod] = "unknown"
+def _run_info(desc, system_path, scen, stop_ns, sets) -> dict:
+    """What the run was asked to do (the logger adds the system, versions and attachments)."""
     return {"system": desc.name, "system_path": str(system_path), "scenario": scen.name,
-            "stop_time_s": stop_ns / 1e9, "step_s": step_ns / 1e9, "algorithm": algorithm,
-            "sets": {k: v for k, v in sets.items()},
-            "events": [dataclasses.asdict(e) for e in scen.events], "versions": versions}
-
-
-def _attachments(desc, base_dir: Path, system_path: Path) -> list[tuple[str, bytes]]:
-    import zipfile
-
-    out = []
-    ssd = system_path / "SystemStructure.ssd" if system_path.is_dir() else system_path
-    if ssd.suffix == ".ssd" and ssd.is_file():
-        out.append(("SystemStructure.ssd", ssd.read_bytes()))
-    for comp in desc.components:
-        path = ssp.fmu_path(comp, base_dir)
-        with zipfile.ZipFile(path) as z:
-            out.append((f"{comp.name}/modelDescription.xml", z.read("modelDescription.xml")))
-            for name in z.namelist():
-                if name.endswith("gearset.toml"):
-                    out.append((f"{comp.name}/gearset.toml", z.read(name)))
-    return out
+            "stop_time_s": stop_ns / 1e9, "sets": dict(sets),
+            "events": [dataclasses.asdict(e) for e in scen.events]}
 
 
 def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenario | None = None,
@@ -279,10 +251,10 @@ def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenar
 
         log_path = Path(out) if out is not None else Path("runs") / f"{desc.name}.mcap"
         log_path.parent.mkdir(parents=True, exist_ok=True)
-        info = _run_info(desc, system_path, scen, stop_ns, step_ns, algorithm, sets)
-        # the master catches SIGINT/SIGTERM itself and stops between steps (Master.run)
-        master.add_observer(McapLogger(log_path, run_info=info, attachments=_attachments(desc, base_dir, system_path),
-                                       handle_sigterm=False))
+        info = _run_info(desc, system_path, scen, stop_ns, sets)
+        # the logger attaches the system files, modelDescriptions and gear sets itself; the
+        # master catches SIGINT/SIGTERM and stops between steps (Master.run)
+        master.add_observer(McapLogger(log_path, run_info=info, handle_sigterm=False))
     for obs in observers:
         master.add_observer(obs)
     if not quiet:

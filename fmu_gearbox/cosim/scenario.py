@@ -40,6 +40,7 @@ from pathlib import Path
 
 from ..errors import ParameterError
 from ..physics.params import read_toml, read_toml_text
+from ..physics.schema import did_you_mean
 from .master import ALGORITHMS
 
 _EXPERIMENT_KEYS = {"start_time_s", "stop_time_s", "step_s", "algorithm", "max_retries", "step_multiples",
@@ -142,7 +143,7 @@ def parse(doc: dict, label: str) -> Scenario:
         if not isinstance(target, str) or "." not in target:
             problems.append(f"{where}: set: must be 'instance.variable', got {target!r}")
             continue
-        if ramp and not isinstance(ev["value"], (int, float)) or isinstance(ev["value"], bool) and ramp:
+        if ramp and (isinstance(ev["value"], bool) or not isinstance(ev["value"], (int, float))):
             problems.append(f"{where}: ramp_s: only a numeric value can ramp")
         instance, variable = target.split(".", 1)
         if t is not None and ramp is not None:
@@ -177,18 +178,16 @@ class ScenarioManipulator:
 
     def check(self, master) -> list[str]:
         problems = []
-        from .ssp import _did_you_mean
-
         for ev in self.scenario.events:
             inst = master.instances.get(ev.instance)
             if inst is None:
                 problems.append(f"scenario {self.scenario.name}: {ev.target}: no component named "
-                                f"{ev.instance!r}{_did_you_mean(ev.instance, master.instances)}")
+                                f"{ev.instance!r}{did_you_mean(ev.instance, master.instances)}")
                 continue
             var = inst.variables.get(ev.variable)
             if var is None:
                 problems.append(f"scenario {self.scenario.name}: {ev.target}: {ev.instance} has no variable "
-                                f"{ev.variable!r}{_did_you_mean(ev.variable, inst.variables)}")
+                                f"{ev.variable!r}{did_you_mean(ev.variable, inst.variables)}")
             elif not (var.causality == "input" or var.variability == "tunable"):
                 problems.append(f"scenario {self.scenario.name}: {ev.target}: a {var.variability} "
                                 f"{var.causality}, not an input or tunable parameter; it cannot change "

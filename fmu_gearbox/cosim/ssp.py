@@ -33,7 +33,6 @@ reads it in place (no extraction); FMU sources are relative to the archive root 
 
 from __future__ import annotations
 
-import difflib
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
@@ -41,6 +40,7 @@ from typing import Union
 from xml.etree import ElementTree as ET
 
 from ..errors import ParameterError
+from ..physics.schema import did_you_mean
 
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
@@ -95,7 +95,7 @@ class SystemDescription:
             if c.name == name:
                 return c
         raise ParameterError(f"system {self.name!r}: no component named {name!r}"
-                             f"{_did_you_mean(name, [c.name for c in self.components])}")
+                             f"{did_you_mean(name, [c.name for c in self.components])}")
 
 
 # -- type mapping ---------------------------------------------------------------------------------
@@ -133,11 +133,6 @@ def _parse(kind: str, text: str, where: str) -> Value:
         return text
     except ValueError:
         raise ParameterError(f"{where}: {kind} value {text!r} is not valid") from None
-
-
-def _did_you_mean(name: str, candidates) -> str:
-    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 # -- reading ----------------------------------------------------------------------------------------
@@ -336,7 +331,7 @@ def check(desc: SystemDescription, base_dir: str | Path, fmu_dir: str | Path | N
             v = variables[comp.name].get(key)
             if v is None:
                 problems.append(f"component {comp.name!r}: parameter set names unknown variable {key!r}"
-                                f"{_did_you_mean(key, variables[comp.name])}")
+                                f"{did_you_mean(key, variables[comp.name])}")
             elif v.causality not in ("parameter", "input"):
                 problems.append(f"component {comp.name!r}: parameter set sets {key!r}, which is a "
                                 f"{v.causality}, not a parameter or input")
@@ -352,7 +347,7 @@ def check(desc: SystemDescription, base_dir: str | Path, fmu_dir: str | Path | N
         for role, element, connector, want in (("start", conn.start_element, conn.start_connector, "output"),
                                                 ("end", conn.end_element, conn.end_connector, "input")):
             if element not in names:
-                problems.append(f"{where}: no component named {element!r}{_did_you_mean(element, names)}")
+                problems.append(f"{where}: no component named {element!r}{did_you_mean(element, names)}")
                 ends.append(None)
                 continue
             if element not in variables:
@@ -361,7 +356,7 @@ def check(desc: SystemDescription, base_dir: str | Path, fmu_dir: str | Path | N
             v = variables[element].get(connector)
             if v is None:
                 problems.append(f"{where}: {element} has no variable {connector!r}"
-                                f"{_did_you_mean(connector, variables[element])}")
+                                f"{did_you_mean(connector, variables[element])}")
                 ends.append(None)
                 continue
             if v.causality != want:
