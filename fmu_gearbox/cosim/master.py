@@ -420,10 +420,13 @@ class Master:
                                  f"observer's variables (only connected or requested outputs are read)") from None
 
     # -- error funnel ------------------------------------------------------------------------------
-    def _call(self, inst: _Instance, call: str, fn, *args):
+    def _call(self, inst: _Instance, call, fn, *args):
+        """``fn(*args)``; a failure becomes the SimulationError naming ``call`` -- a string, or a
+        function making it (the per-step calls: their labels are only formatted on failure)."""
         try:
             return fn(*args)
         except Exception as exc:  # noqa: BLE001 - every failure becomes one SimulationError
+            call = call() if callable(call) else call
             status = getattr(exc, "status", None)
             if status is not None and status >= 3:
                 inst.fatal = True
@@ -520,6 +523,8 @@ class Master:
         self._feedthrough = [(self.instances[n], by_source[n]) for n in order]
 
     def _propagate_feedthrough(self, due=None) -> None:
+        if not self._feedthrough:
+            return
         due_ids = None if due is None else {id(link) for link in due}
         for inst, links in self._feedthrough:
             links = [link for link in links if due_ids is None or id(link) in due_ids]
@@ -577,7 +582,7 @@ class Master:
             batch[1].append(link.target_name)
             batch[2].append(value)
         for target, names, values in batches.values():
-            self._call(target, f"set {', '.join(names)}", target.set_many, names, values)
+            self._call(target, lambda names=names: f"set {', '.join(names)}", target.set_many, names, values)
 
     def _apply_overrides(self, inst: _Instance) -> None:
         for (name, var), value in self.overrides.items():
@@ -603,7 +608,7 @@ class Master:
         h_ns = inst.multiple * self.step_ns if h_ns is None else h_ns
         t = t_ns / 1e9
         h = (t_ns + h_ns) / 1e9 - t
-        self._call(inst, f"fmi2DoStep(t = {t!r} s, h = {h!r} s)", inst.slave.doStep, t, h)
+        self._call(inst, lambda: f"fmi2DoStep(t = {t!r} s, h = {h!r} s)", inst.slave.doStep, t, h)
 
     def _jacobi_retrying(self, t_ns: int, h_ns: int, depth: int) -> None:
         """One Jacobi step of every FMU from t_ns to t_ns + h_ns (every multiple is 1).  If an FMU
