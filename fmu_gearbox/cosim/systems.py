@@ -59,6 +59,13 @@ def exported(model: str) -> str:
     return f"../../exports/{model}.fmu"
 
 
+def gearbox_fmu(preset: str) -> str:
+    """The source of the PlanetaryGearbox FMU `fmu-gearbox build --preset` makes of ``preset``."""
+    from ..fmu.build import identifier
+
+    return exported(identifier("PlanetaryGearbox", preset))
+
+
 def helicopter_loop() -> SystemDescription:
     w_motor = MOTOR_SPEED_RPM * RPM
     w_carrier = CARRIER_SPEED_RPM * RPM
@@ -74,7 +81,7 @@ def helicopter_loop() -> SystemDescription:
             "kp_Nms_per_rad": MOTOR_KP, "ki_Nm_per_rad": MOTOR_KI,
             "initial_speed_rad_s": w_motor, "speed_command": w_motor, "initial_torque_Nm": SUN_TORQUE_NM,
             "shaft.torque_in": -SUN_TORQUE_NM}),
-        Component("gearbox", exported("PlanetaryGearbox_peng2022_loop"), gearbox),
+        Component("gearbox", gearbox_fmu("peng2022-loop"), gearbox),
         Component("rotor", exported("Rotor"), {
             "shaft.causality": "speed", "kind": "helicopter",
             "profile_coefficient_Nms2_per_rad2": ROTOR_TORQUE_NM / w_carrier ** 2,
@@ -186,7 +193,7 @@ def nuclear_pump() -> SystemDescription:
     components = [
         _speed_motor(w_sun, t_sun, inertia=500.0, bandwidth=60.0, rated_torque=1.5 * t_sun,
                      rated_power=10.0e6),
-        Component("gearbox", exported("PlanetaryGearbox_hdbt450"), gearbox),
+        Component("gearbox", gearbox_fmu("hdbt450"), gearbox),
         Component("pump", exported("Rotor"), _load("pump", w_car, t_car, j_pump, k_pump, carrier0)),
         Component("maneuver", exported("ManeuverKinematics"), {"kind": "static", "tilt_deg": 0.0,
                                                                "mounting": "vertical"}),
@@ -219,8 +226,8 @@ def helicopter_compound(variant: str = "factorising") -> SystemDescription:
     carrier0 = gearbox_start_angles(preset + "2", stage2)["carrier"]
     components = [
         _speed_motor(w1, t1, inertia=j_motor, bandwidth=300.0, rated_torque=2.0 * t1, rated_power=1.5e6),
-        Component("stage1", exported(f"PlanetaryGearbox_romax_{tag}_stage1"), stage1),
-        Component("stage2", exported(f"PlanetaryGearbox_romax_{tag}_stage2"), stage2),
+        Component("stage1", gearbox_fmu(preset + "1"), stage1),
+        Component("stage2", gearbox_fmu(preset + "2"), stage2),
         Component("rotor", exported("Rotor"), _load("helicopter", w3, t3, j_rotor, k_rotor, carrier0)),
     ]
     connections = (_shaft("motor", "shaft", "stage1", "sun") + _shaft("stage1", "carrier", "stage2", "sun")
@@ -236,8 +243,8 @@ def wind_turbine_gravity(variant: str = "pg_b") -> SystemDescription:
     frequency.  ``variant``: 'pg_b' (16/26/68, 550 kW) or 'pg_a' (GRC 21/39/99, 750 kW).  Rated
     rotor speeds are not in the seed: 28 rpm (PG-B) and 22.1 rpm (GRC) are assumed."""
     preset, zs, zr, rpm, power, radius = {
-        "pg_b": ("guo2014_pg_b", 16, 68, 28.0, 550.0e3, 30.0),
-        "pg_a": ("guo2014_pg_a", 21, 99, 22.1, 750.0e3, 38.0)}[variant]
+        "pg_b": ("guo2014-pg-b", 16, 68, 28.0, 550.0e3, 30.0),
+        "pg_a": ("guo2014-pg-a", 21, 99, 22.1, 750.0e3, 38.0)}[variant]
     ratio = 1 + zr / zs
     w_car = rpm * RPM
     w_sun = w_car * ratio
@@ -247,14 +254,14 @@ def wind_turbine_gravity(variant: str = "pg_b") -> SystemDescription:
     wind = (power / (0.5 * 1.225 * math.pi * radius ** 2 * 0.45)) ** (1 / 3)
     step = 200.0e-6
     j_gen = 20.0
-    k_gen = coupling_stiffness(member_inertia_kgm2(preset.replace("_", "-"), "sun"), step)
+    k_gen = coupling_stiffness(member_inertia_kgm2(preset, "sun"), step)
     gearbox = _gearbox("carrier", "sun", w_car, t_sun)
-    sun0 = gearbox_start_angles(preset.replace("_", "-"), gearbox)["sun"]
+    sun0 = gearbox_start_angles(preset, gearbox)["sun"]
     components = [
         Component("rotor", exported("Rotor"), {
             "shaft.causality": "torque", "kind": "wind_turbine", "inertia_kgm2": 5.0e5, "radius_m": radius,
             "initial_speed_rad_s": w_car, "wind_speed": wind, "shaft.torque_in": -t_car}),
-        Component("gearbox", exported(f"PlanetaryGearbox_{preset}"), gearbox),
+        Component("gearbox", gearbox_fmu(preset), gearbox),
         Component("generator", exported("Motor"), {
             "shaft.causality": "speed", "control": "speed", "inertia_kgm2": j_gen,
             "rated_torque_Nm": 2.0 * t_sun, "rated_power_W": 2.0 * power,
@@ -333,8 +340,8 @@ def eecs_double_row(operating_point: str = "constant_torque", speed_rpm: float |
             "max_speed_rad_s": 1.2 * abs(w_r), "initial_speed_rad_s": w_r, "initial_angle_rad": x_ring}),
         Component("sun_shaft", exported("ShaftJunction"), {"torque_in[1]": -t_sun1, "torque_in[2]": -t_sun2}),
         Component("ring_shaft", exported("ShaftJunction"), {"torque_in[1]": -t_ring, "torque_in[2]": t_ring}),
-        Component("row1", exported("PlanetaryGearbox_eecs_row1"), row1),
-        Component("row2", exported("PlanetaryGearbox_eecs_row2"), row2),
+        Component("row1", gearbox_fmu("eecs-row1"), row1),
+        Component("row2", gearbox_fmu("eecs-row2"), row2),
         Component("load", exported("Rotor"), _load("pump", w_c2, t_load, j_load, k_load, carrier0)),
     ]
     shaft = [("motor", "shaft", "sun_shaft", ("row1", "sun"), ("row2", "sun")),
