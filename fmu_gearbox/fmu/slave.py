@@ -63,6 +63,8 @@ class SafeSlave(Fmi2Slave):
             self.values[var.name] = var.start if var.start is not None else self._zero(var)
             self.register_variable(self._pythonfmu_variable(var), nested=False)
         self.inputs = [v.name for v in self.declared if v.causality == INPUT and v.kind == REAL]
+        self._setting_names = [v.name for v in self.declared if v.causality != OUTPUT]
+        self._built_from = None     # the parameters and inputs the model was last built from
         self._real_getters = {vr: var.getter for vr, var in self.vars.items() if isinstance(var, Real)}
 
     def get_real(self, vrs):
@@ -142,16 +144,21 @@ class SafeSlave(Fmi2Slave):
         # them to its neighbours' inputs before exitInitializationMode (libcosim does; measured:
         # with start values instead the helicopter_loop started with a 13 N m sun-torque jolt in
         # libcosim only, 0.25 relative difference to this project's master).  So the model is
-        # built now from the parameters and inputs set so far, and again at the exit with the
-        # final ones; a problem now is not reported yet (a later setter may still fix it).
+        # built now from the parameters and inputs set so far, and again at the exit if any of
+        # them changed meanwhile; a problem now is not reported yet (a later setter may fix it).
         try:
             self.setup()
+            self._built_from = self._settings()
         except Exception:  # noqa: BLE001 - reported by exit_initialization_mode if it persists
-            pass
+            self._built_from = None
+
+    def _settings(self) -> list:
+        return [self.values[n] for n in self._setting_names]
 
     def exit_initialization_mode(self):
         try:
-            self.setup()
+            if self._built_from is None or self._built_from != self._settings():
+                self.setup()
         except Exception as exc:  # noqa: BLE001 - every problem is reported, none escapes unlogged
             message = f"{self.instance_name}: initialization failed: {exc}"
             self.failed = message
