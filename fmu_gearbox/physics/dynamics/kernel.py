@@ -37,6 +37,17 @@ def _lookup(table, tau):
 
 
 @njit(cache=True, inline="always")
+def _flank(comp, rate, k, c, always):
+    """One flank in contact: compression ``comp`` [m] and its rate ``rate`` [m/s] (a back flank
+    passes its penetration and minus its deflection rate) -> (force [N], spring energy [J],
+    damper power [W]).  A contact cannot pull: when the damper would, the force is zero."""
+    f = k * comp + c * rate
+    if f < 0.0 and not always:
+        f = 0.0
+    return f, 0.5 * k * comp * comp, (f - k * comp) * rate
+
+
+@njit(cache=True, inline="always")
 def _dead_zone(x, y, gap):
     """Penetration (px, py) of a radial dead zone of width gap and whether it is in contact."""
     if gap <= 0.0:
@@ -180,22 +191,16 @@ def evaluate(q, v, tref, U, P, C, PL, KT, ET, MODE, a, rec, want_rec, scratch):
         if ba_s >= 0.0:
             da = del_s - ba_s
             if da > 0.0 or always:
-                ks = _lookup(KT[L.K_SUN], ts)
-                f_sd = ks * da + c_s * vel_s
-                if f_sd < 0.0 and not always:
-                    f_sd = 0.0  # a contact cannot pull: the damper lets go
-                pe += 0.5 * ks * da * da
-                pd += (f_sd - ks * da) * vel_s
+                f_sd, e, p = _flank(da, vel_s, _lookup(KT[L.K_SUN], ts), c_s, always)
+                pe += e
+                pd += p
         f_rd = 0.0
         if ba_r >= 0.0:
             da = del_r - ba_r
             if da > 0.0 or always:
-                kr = _lookup(KT[L.K_RING], tr)
-                f_rd = kr * da + c_r * vel_r
-                if f_rd < 0.0 and not always:
-                    f_rd = 0.0
-                pe += 0.5 * kr * da * da
-                pd += (f_rd - kr * da) * vel_r
+                f_rd, e, p = _flank(da, vel_r, _lookup(KT[L.K_RING], tr), c_r, always)
+                pe += e
+                pd += p
         f_sb = 0.0
         esbx = PL[k, L.L_ESB_X]
         esby = PL[k, L.L_ESB_Y]
@@ -205,11 +210,9 @@ def evaluate(q, v, tref, U, P, C, PL, KT, ET, MODE, a, rec, want_rec, scratch):
             if pen > 0.0 or always:
                 vel_sb = esbx * v[6] + esby * v[7] + zv * sa_s - ev * ca_s + rotv_s
                 kb = P[L.P_KB_S] * _lookup(KT[L.K_SUN_BACK], tau_s - PL[k, L.L_GSB])
-                f_sb = kb * pen - c_s * vel_sb
-                if f_sb < 0.0 and not always:
-                    f_sb = 0.0
-                pe += 0.5 * kb * pen * pen
-                pd -= (f_sb - kb * pen) * vel_sb
+                f_sb, e, p = _flank(pen, -vel_sb, kb, c_s, always)
+                pe += e
+                pd += p
         f_rb = 0.0
         erbx = PL[k, L.L_ERB_X]
         erby = PL[k, L.L_ERB_Y]
@@ -219,11 +222,9 @@ def evaluate(q, v, tref, U, P, C, PL, KT, ET, MODE, a, rec, want_rec, scratch):
             if pen > 0.0 or always:
                 vel_rb = erbx * v[3] + erby * v[4] - zv * sa_r - ev * ca_r + rotv_r
                 kb = P[L.P_KB_R] * _lookup(KT[L.K_RING_BACK], tau_r - PL[k, L.L_GRB])
-                f_rb = kb * pen - c_r * vel_rb
-                if f_rb < 0.0 and not always:
-                    f_rb = 0.0
-                pe += 0.5 * kb * pen * pen
-                pd -= (f_rb - kb * pen) * vel_rb
+                f_rb, e, p = _flank(pen, -vel_rb, kb, c_r, always)
+                pe += e
+                pd += p
 
         fsx += -f_sd * esx + f_sb * esbx
         fsy += -f_sd * esy + f_sb * esby
