@@ -3,8 +3,10 @@
 `--preset NAME` / `--params FILE` build the PlanetaryGearbox FMU of a gear set (one FMU per file:
 the number of planets fixes its variables); `--fmu Motor|Rotor|ManeuverKinematics|ShaftJunction` builds one of
 the fixed FMUs; `--all` builds everything systems/ needs.  Every FMU gets a complete
-modelDescription.xml (units, bounds, descriptions, model structure) and is validated with fmpy
-after the build; a validation problem fails the command (exit 1).
+modelDescription.xml (units, bounds, descriptions, model structure) and the project's own FMI
+wrapper (compiled here; pythonfmu's prebuilt one without a C compiler or with
+FMU_GEARBOX_WRAPPER=pythonfmu), and is validated with fmpy after the build; a validation problem
+fails the command (exit 1).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ def run(args) -> int:
         built.append(build.build_gearbox(source, out))
     for name in args.fmu:
         built.append(build.build_fixed(name, out))
+    print(f"FMI wrapper: {build.wrapper_note()}")
     status = 0
     for fmu in built:
         problems = [] if args.no_validate else _validate(fmu)

@@ -138,10 +138,12 @@ class _Instance:
         self.names_of: dict[str, list[str]] = {t: [] for t in ssp.SSP_TYPES}
         self.values: dict[str, object] = {}
         self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array)
-        self._get_arrays = None                     # (n, vr array, value array) of the Real reads
+        self._some_arrays: dict[tuple, tuple] = {}  # output names -> (vr array, value array, view)
+        self._get_arrays = None                     # type -> (n, vr array, value array, numpy view, convert)
         self.slave = None
         self.initialized = False
         self.fatal = False
+        self.may_roll_back = False   # set by a master with step retries
         self.unzip_dir = extract(str(path))
 
     def want(self, name: str) -> None:
@@ -149,6 +151,7 @@ class _Instance:
         if name not in self.names_of[v.type]:
             self.names_of[v.type].append(name)
             self.read[v.type].append(v.valueReference)
+            self._get_arrays = None     # rebuilt for the new read set
 
     def instantiate(self) -> None:
         from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
@@ -157,7 +160,8 @@ class _Instance:
 
         def logger(_component, _instance, status, _category, message):
             label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
-            text = message.decode('utf-8', 'replace')
+            # the message is a printf format (FMI 2.0); without arguments only '%%' needs undoing
+            text = message.decode('utf-8', 'replace').replace("%%", "%")
             self.log.append(f"[{label}] {text}")
             self.pending_log.append((label, text))
 
@@ -173,6 +177,7 @@ class _Instance:
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip_dir,
                                modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=self.name)
         self.slave.instantiate(callbacks=cb, loggingOn=True)
+        self._raw = self.slave._functions     # the ctypes functions, argument types set by fmpy
         # pythonfmu 0.7 drops one reference too many to its script module's __dict__ for every
         # further instance of the same FMU (measured: after n instances sys.getrefcount of the
         # dict stays 3 while the module and fmu/slave.py's _MODULE_REFERENCES hold n + 1); the
@@ -215,24 +220,75 @@ class _Instance:
                 cached = self._set_arrays[key] = ((fmi2ValueReference * len(vrs))(*vrs), (fmi2Real * len(vrs))())
             vr_arr, val_arr = cached
             val_arr[:] = [float(v) for _, v in reals]
-            self.slave.fmi2SetReal(self.slave.component, vr_arr, len(reals), val_arr)
+            self.raw_call("fmi2SetReal", vr_arr, len(reals), val_arr)
             self.last_inputs.update(reals)
             self.values.update(reals)
 
     def read_outputs(self) -> None:
+        """Read the read set: one fmi2Get<Type> call per type into arrays built once (fmpy's
+        getReal builds two ctypes arrays per call)."""
         s = self.slave
-        reals = self.read["Real"]
-        if reals:
-            # fmpy's getReal builds two ctypes arrays per call; these are built once per read set
-            if self._get_arrays is None or self._get_arrays[0] != len(reals):
-                from fmpy.fmi2 import fmi2Real, fmi2ValueReference
-                self._get_arrays = (len(reals), (fmi2ValueReference * len(reals))(*reals), (fmi2Real * len(reals))())
-            n, vr_arr, val_arr = self._get_arrays
-            s.fmi2GetReal(s.component, vr_arr, n, val_arr)
-            self.values.update(zip(self.names_of["Real"], val_arr[:]))
-        for typ, getter in (("Integer", s.getInteger), ("Boolean", s.getBoolean), ("String", s.getString)):
-            if self.read[typ]:
-                self.values.update(zip(self.names_of[typ], getter(self.read[typ])))
+        if self._get_arrays is None:
+            self._get_arrays = self._read_arrays()
+        for typ, (n, vr_arr, val_arr, view, convert) in self._get_arrays.items():
+            if typ == "String":
+                self.values.update(zip(self.names_of[typ], s.getString(self.read[typ])))
+                continue
+            self.raw_call("fmi2Get" + typ, vr_arr, n, val_arr)
+            values = view.tolist()
+            self.values.update(zip(self.names_of[typ], values if convert is None else map(convert, values)))
+
+    def read_some(self, names: tuple[str, ...]) -> None:
+        """Read only these Real outputs (the feedthrough outputs re-read after inputs were set;
+        the full read set is read once per step)."""
+        cached = self._some_arrays.get(names)
+        if cached is None:
+            import numpy as np
+            from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+            val_arr = (fmi2Real * len(names))()
+            vrs = [self.variables[n].valueReference for n in names]
+            cached = self._some_arrays[names] = ((fmi2ValueReference * len(names))(*vrs), val_arr,
+                                                 np.ctypeslib.as_array(val_arr))
+        vr_arr, val_arr, view = cached
+        self.raw_call("fmi2GetReal", vr_arr, len(names), val_arr)
+        self.values.update(zip(names, view.tolist()))
+
+    def raw_call(self, fname: str, *args) -> None:
+        """An FMI function of this instance, called without fmpy's Python layer (about 3 us a
+        call here; the master makes several per FMU and step) but with the same status check:
+        worse than fmi2Warning raises fmpy's FMICallException."""
+        status = self._raw[fname](self.slave.component, *args)
+        if status > 1:
+            from fmpy.fmi1 import FMICallException
+            raise FMICallException(function=fname, status=status)
+
+    def do_step(self, t: float, h: float) -> None:
+        # noSetFMUStatePriorToCurrentPoint: false only where the master may roll back (retries)
+        self.raw_call("fmi2DoStep", t, h, 0 if self.may_roll_back else 1)
+
+    def _read_arrays(self) -> dict:
+        import numpy as np
+        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
+
+        arrays = {}
+        for typ, ctype, convert in (("Real", fmi2Real, None), ("Integer", fmi2Integer, None),
+                                    ("Boolean", fmi2Boolean, bool), ("String", None, None)):
+            vrs = self.read[typ]
+            if not vrs:
+                continue
+            if ctype is None:
+                arrays[typ] = (len(vrs), None, None, None, None)
+                continue
+            val_arr = (ctype * len(vrs))()
+            arrays[typ] = (len(vrs), (fmi2ValueReference * len(vrs))(*vrs), val_arr, np.ctypeslib.as_array(val_arr), convert)
+        return arrays
+
+    def real_view(self):
+        """(names, values) of the Real outputs read last: a numpy view of the read buffer, valid
+        until the next read; (names, None) before the first read or with no Real reads."""
+        got = self._get_arrays.get("Real") if self._get_arrays else None
+        return self.names_of["Real"], (got[3] if got else None)
 
     def free(self) -> None:
         """Terminate and fmi2FreeInstance; the shared library stays loaded (see unload)."""
@@ -448,6 +504,8 @@ class Master:
             if unable:
                 raise ParameterError(f"max_retries: step rejection needs FMU state from every FMU; "
                                      f"{', '.join(unable)} cannot get and set its state")
+            for inst in self.instances.values():
+                inst.may_roll_back = True
         for conn in self.system.connections:
             src, dst = self.instances[conn.start_element], self.instances[conn.end_element]
             src.want(conn.start_connector)
@@ -529,7 +587,11 @@ class Master:
         for inst, links in self._feedthrough:
             links = [link for link in links if due_ids is None or id(link) in due_ids]
             if links:
-                self._call(inst, "get outputs (feedthrough)", inst.read_outputs)
+                names = tuple(dict.fromkeys(link.source_name for link in links))
+                if all(inst.variables[n].type == "Real" for n in names):
+                    self._call(inst, "get outputs (feedthrough)", inst.read_some, names)
+                else:
+                    self._call(inst, "get outputs (feedthrough)", inst.read_outputs)
                 self._transfer(links)
 
     def _check_algebraic_loops(self) -> None:
@@ -608,7 +670,7 @@ class Master:
         h_ns = inst.multiple * self.step_ns if h_ns is None else h_ns
         t = t_ns / 1e9
         h = (t_ns + h_ns) / 1e9 - t
-        self._call(inst, lambda: f"fmi2DoStep(t = {t!r} s, h = {h!r} s)", inst.slave.doStep, t, h)
+        self._call(inst, lambda: f"fmi2DoStep(t = {t!r} s, h = {h!r} s)", inst.do_step, t, h)
 
     def _jacobi_retrying(self, t_ns: int, h_ns: int, depth: int) -> None:
         """One Jacobi step of every FMU from t_ns to t_ns + h_ns (every multiple is 1).  If an FMU

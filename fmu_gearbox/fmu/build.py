@@ -144,16 +144,34 @@ def complete_model_description(xml_text: bytes, declared, step_s: float, stop_s:
 
 
 def _finish(fmu: Path, declared, step_s: float) -> None:
-    """Rewrite modelDescription.xml and add the requirements file inside the FMU."""
+    """Rewrite modelDescription.xml, put in the project's own wrapper for this platform (where it
+    compiles; native/) and add the requirements file inside the FMU."""
+    from . import native
+
+    library, _note = native.bridge_library()
+    folder = native.platform_folder()
+    binary = f"binaries/{folder}/{fmu.stem}{'.dylib' if folder and folder.startswith('darwin') else '.so'}"
     tmp = fmu.with_suffix(".tmp")
     with zipfile.ZipFile(fmu) as zin, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
         for item in zin.infolist():
             data = zin.read(item.filename)
             if item.filename == "modelDescription.xml":
                 data = complete_model_description(data, declared, step_s)
+            elif item.filename == binary and library is not None:
+                data = library
             zout.writestr(item, data)
         zout.writestr("resources/requirements.txt", REQUIREMENTS)
+        if library is not None:
+            zout.writestr("resources/bridge_paths.txt", native.python_paths())
+            zout.writestr("resources/bridge_home.txt", sys.base_prefix + "\n")
     tmp.replace(fmu)
+
+
+def wrapper_note() -> str:
+    """Which FMI wrapper the FMUs of this process get, and why (for `fmu-gearbox build`)."""
+    from . import native
+
+    return native.bridge_library()[1]
 
 
 def build_fmu(model_id: str, module: str, cls: str, out_dir: Path, resources: dict[str, str] | None = None,

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
+from . import gearbox_io
 from .slave import SafeSlave
 from .variables import INPUT, INTEGER, OUTPUT, PARAMETER, PORT_CAUSALITIES, STRING, Var, port_variables, real
 
@@ -66,7 +67,6 @@ class GearboxSlave(SafeSlave):
     description = "Planetary gear stage (fmu-gearbox): phased mesh stiffness, backlash, clearances, gravity, base motion"
 
     def declare(self) -> list[Var]:
-        self._readers = {}   # until initialization: outputs read their start values
         self.gearset_toml = gearset_text(self.resources)
         n = self.n_planets = planets_in(self.gearset_toml)
         out: list[Var] = []
@@ -191,7 +191,6 @@ class GearboxSlave(SafeSlave):
         self.values["mesh_frequency"] = 1.0 / self.sim.mesh_period_s
         self._prepare_inputs()
         self._prepare_outputs()
-        self._make_readers()
         self.publish()
 
     # -- stepping ---------------------------------------------------------------------------------
@@ -210,9 +209,9 @@ class GearboxSlave(SafeSlave):
                            ("angular_acceleration", L.U_OMEGA_DOT), ("linear_acceleration", L.U_ACCEL)):
             pairs += [(f"{name}_{c}", base + i) for i, c in enumerate("xyz")]
         self._u_pairs, self._angle_ports = pairs, angle_ports
-        self._u_names = [name for name, _ in pairs] + [name for name, _ in angle_ports]
-        self._u_index = np.array([i for _, i in pairs])
-        self._angle_index = np.array([i for _, i in angle_ports], dtype=int)
+        self._u_vrs = np.array([self.vr[name] for name, _ in pairs + angle_ports], dtype=np.int64)
+        self._u_index = np.array([i for _, i in pairs], dtype=np.int64)
+        self._angle_index = np.array([i for _, i in angle_ports], dtype=np.int64)
         self._n_u = len(pairs)
         self._U = self.sim.default_inputs.copy()
         for j, port in enumerate(PORTS):
@@ -220,14 +219,10 @@ class GearboxSlave(SafeSlave):
                 self._U[L.U_SPEED + j] = 0.0
 
     def load_inputs(self) -> list[str]:
-        values = self.values
-        vals = [values[name] for name in self._u_names]
-        if not math.isfinite(sum(vals)):
-            return [n for n in self.inputs if not math.isfinite(values[n])]
-        self._U[self._u_index] = vals[:self._n_u]
-        if len(self._angle_index):
-            self.sim.state[self._angle_index] = vals[self._n_u:]   # the far end of each speed port's coupling
-        return []
+        if gearbox_io.load_inputs(self.bridge_reals, self._u_vrs, self._n_u, self._U, self._u_index,
+                                  self.sim.state, self._angle_index):
+            return []
+        return [n for n in self.inputs if not math.isfinite(self.values[n])]
 
     def step(self, t: float, h: float) -> None:
         self.sim.advance(h, self._U, outputs=False)
@@ -267,11 +262,18 @@ class GearboxSlave(SafeSlave):
                 add(f"{mesh}[{i + 1}].back_force", a if loaded_b else b)
                 da, db = b_d + 2 * m * n + i, b_d + (2 * m + 1) * n + i
                 add(f"{mesh}[{i + 1}].te", db if loaded_b else da, -1.0 if loaded_b else 1.0)
-        self._out_names, self._out_idx_list, self._out_sgn_list = names, idx, sgn
-        self._torque_ports = [p for p in PORTS if self.kinds[p] == "torque"]
+        vr = self.vr
+        self._pub_vrs, self._pub_idx = np.array([vr[k] for k in names]), np.array(idx)
+        self._pub_sgn = np.array(sgn)
+        torque_ports = [p for p in PORTS if self.kinds[p] == "torque"]
+        self._echo_out = np.array([vr[p + ".torque"] for p in torque_ports], dtype=np.intp)   # applied torque, echoed
+        self._echo_in = np.array([vr[p + ".torque_in"] for p in torque_ports], dtype=np.intp)
+        meshes = [(mesh, i) for mesh in ("sun_planet", "ring_planet") for i in range(1, n + 1)]   # aux's order
+        self._max_vrs = np.array([vr[f"{m}[{i}].force_max_step"] for m, i in meshes])
+        self._lsc_vrs = np.array([vr[f"{m}[{i}].lsc_cycle"] for m, i in meshes])
+        self._contact_vrs = np.array([vr[f"{m}[{i}].contact"] for m, i in meshes])
+        self._lsc_all_vr, self._te_vr = vr["lsc_cycle"], vr["te_sun_to_carrier"]
         self._loaded_b = loaded_b
-        self._mesh_names = [[(f"{mesh}[{i + 1}].contact", f"{mesh}[{i + 1}].force_max_step", f"{mesh}[{i + 1}].lsc_cycle")
-                             for i in range(n)] for mesh in ("sun_planet", "ring_planet")]
         P = self.sim.data.P
         # contact: compression of each flank > 0 (offsets < 0: the flank is absent)
         self._flank = []
@@ -280,54 +282,39 @@ class GearboxSlave(SafeSlave):
         z = self.sim.gearset.teeth
         self._te_ratio = 1.0 + z["ring"] / z["sun"]
         self._r_bs = self.sim.gearset.geometry.base_radius_m["sun"]
+        # the same, as plain arrays for the compiled publish (gearbox_io's plan layouts)
+        self._plan = (np.stack([self._pub_vrs, self._pub_idx], axis=1).astype(np.int64), self._pub_sgn.astype(float),
+                      np.stack([self._echo_out, self._echo_in], axis=1).reshape(-1, 2).astype(np.int64),
+                      np.stack([self._max_vrs, self._lsc_vrs, self._contact_vrs]).astype(np.int64),
+                      np.array([n, float(loaded_b), self._lsc_all_vr, self._te_vr, self._r_bs, self._te_ratio]
+                               + [float(x) for flank in self._flank for x in flank]))
 
     def publish(self) -> None:
-        # only take the numbers; each output is computed when a master reads it (read_output)
-        self._r = self.sim.last_row().tolist()
-        self._a = self.sim.aux.tolist()
+        gearbox_io.publish(self.bridge_reals, self.bridge_integers, self.sim.last_row(), self.sim.aux, *self._plan)
 
-    def read_output(self, name: str):
-        if self.stale:
-            self.stale = False
-            self.publish()
-        reader = self._readers.get(name)
-        return reader() if reader is not None else self.values[name]
-
-    def _make_readers(self) -> None:
-        """One small function per output, reading the simulator's last row and cycle maxima."""
-        readers = {}
-        for name, i, sg in zip(self._out_names, self._out_idx_list, self._out_sgn_list):
-            readers[name] = (lambda i=i, sg=sg: self._r[i] * sg)
-        for port in self._torque_ports:
-            readers[port + ".torque"] = (lambda port=port: self.values[port + ".torque_in"])
-        n = self.n_planets
-
-        def complete():
-            return self._a[1 + 6 * n] > 0.0
-
-        def lsc(m, i):
-            last = self._a[1 + 2 * n + m * n:1 + 2 * n + (m + 1) * n]
-            total = sum(last)
-            return n * last[i] / total if complete() and total > 0.0 else 1.0
-
-        def contact(m, i):
-            ia, ib, oa, ob = self._flank[m]
-            on_a = oa >= 0 and self._r[ia + i] - oa > 0.0
-            on_b = ob >= 0 and -(self._r[ib + i] + ob) > 0.0
-            return int(on_b) + 2 * int(on_a) if self._loaded_b else int(on_a) + 2 * int(on_b)
-
-        for m, names in enumerate(self._mesh_names):
-            for i, (k_contact, k_max, k_lsc) in enumerate(names):
-                readers[k_contact] = (lambda m=m, i=i: contact(m, i))
-                readers[k_max] = (lambda m=m, i=i: self._a[1 + 4 * n + m * n + i])
-                readers[k_lsc] = (lambda m=m, i=i: lsc(m, i))
-        readers["lsc_cycle"] = lambda: (max(abs(lsc(m, i) - 1.0) for m in (0, 1) for i in range(n)) + 1.0)
-        readers["te_sun_to_carrier"] = lambda: self._r_bs * (self._r[1 + 8] - self._te_ratio * self._r[1 + 2])
-        self._readers = readers
-        # getReal's fast path calls the readers directly (get_real has already refreshed)
-        for vr, var in self.vars.items():
-            if var.name in readers and vr in self._real_getters:
-                self._real_getters[vr] = readers[var.name]
+    def publish_reference(self) -> None:
+        """What publish computes, written out with numpy (the readable twin the compiled kernel
+        is tested against): every output from the simulator's last row and its mesh-cycle
+        bookkeeping (aux)."""
+        row, a, n, R = self.sim.last_row(), self.sim.aux, self.n_planets, self.bridge_reals
+        R[self._pub_vrs] = row[self._pub_idx] * self._pub_sgn
+        R[self._echo_out] = R[self._echo_in]
+        R[self._max_vrs] = a[1 + 4 * n:1 + 6 * n]
+        # LSC of the last complete mesh cycle per mesh (physics.md 7); 1 until a cycle completed
+        last = a[1 + 2 * n:1 + 4 * n].reshape(2, n)
+        total = last.sum(axis=1, keepdims=True)
+        lsc = np.ones((2, n))
+        if a[1 + 6 * n] > 0.0:
+            np.divide(n * last, total, out=lsc, where=total > 0.0)
+        R[self._lsc_vrs] = lsc.ravel()
+        R[self._lsc_all_vr] = np.abs(lsc - 1.0).max() + 1.0
+        R[self._te_vr] = self._r_bs * (row[1 + 8] - self._te_ratio * row[1 + 2])
+        contact = []
+        for ia, ib, oa, ob in self._flank:
+            on_a = (row[ia:ia + n] - oa > 0.0) & (oa >= 0)
+            on_b = (-(row[ib:ib + n] + ob) > 0.0) & (ob >= 0)
+            contact.append(on_b + 2 * on_a if self._loaded_b else on_a + 2 * on_b)
+        self.bridge_integers[self._contact_vrs] = np.concatenate(contact)
 
     # -- state ------------------------------------------------------------------------------------
     def model_state(self):
@@ -342,4 +329,3 @@ class GearboxSlave(SafeSlave):
         self.sim.set_state(np.array(state["state"], dtype=float))
         self._prepare_inputs()
         self._prepare_outputs()
-        self._make_readers()

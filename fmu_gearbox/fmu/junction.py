@@ -3,7 +3,7 @@
 A body in torque causality (a motor, say) drives the speed ports of two FMUs (both suns of seed
 003's double-row stage); each port returns its coupling torque on the body, and the body takes
 one torque input.  This FMU adds them: ``torque = torque_in[1] + torque_in[2] + torque_in[3]``
-[N m] (unused inputs stay 0).  The output is computed from the inputs when read (direct
+[N m] (unused inputs stay 0).  The output is recomputed from the inputs after every change (direct
 feedthrough, declared in the model structure), so a master that propagates feedthrough after
 setting inputs -- this project's does -- hands the sum on within the same communication point:
 the junction adds no delay.  No state; it steps in no time.  (libcosim's Sum function does the
@@ -28,17 +28,13 @@ class JunctionSlave(SafeSlave):
                     depends_on=tuple(v.name for v in ins))
         return ins + [total]
 
-    def _sum(self) -> float:
-        v = self.values
-        return v["torque_in[1]"] + v["torque_in[2]"] + v["torque_in[3]"]
-
     def setup(self) -> None:
-        for vr, var in self.vars.items():
-            if var.name == "torque":
-                self._real_getters[vr] = self._sum   # read from the inputs as they are now
+        self.publish()
 
-    def read_output(self, name: str):
-        return self._sum() if name == "torque" else self.values[name]
+    def publish(self) -> None:
+        # refreshed after every input change, so the sum is that of the inputs as they are now
+        v = self.values
+        v["torque"] = v["torque_in[1]"] + v["torque_in[2]"] + v["torque_in[3]"]
 
     def step(self, t: float, h: float) -> None:
         pass

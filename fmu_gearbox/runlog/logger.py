@@ -26,6 +26,7 @@ used and identical runs give identical files byte for byte.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import signal
@@ -49,7 +50,8 @@ def _text(value) -> str:
     return value if isinstance(value, str) else json.dumps(value, sort_keys=True, default=str)
 
 
-def versions() -> dict:
+@functools.lru_cache(maxsize=1)
+def _versions() -> tuple:
     import importlib.metadata as md
 
     out = {"python": sys.version.split()[0]}
@@ -58,7 +60,13 @@ def versions() -> dict:
             out[dist] = md.version(dist)
         except md.PackageNotFoundError:
             pass
-    return out
+    return tuple(out.items())
+
+
+def versions() -> dict:
+    """Python's and the logging/simulation packages' versions (looked up once per process:
+    importlib.metadata takes about 1 ms a package)."""
+    return dict(_versions())
 
 
 class McapLogger:
@@ -122,6 +130,13 @@ class McapLogger:
                 if v.causality == "output" or (v.causality == "input" and (comp.name, v.name) in connected_inputs):
                     unit = getattr(v, "unit", None) or getattr(getattr(v, "declaredType", None), "unit", None) or ""
                     rows.append((v.name, v.type, unit, v.causality))
+            # the Real outputs the master already reads (the connected ones) first, in its read
+            # order, then the other Real outputs, which the master appends in this order; then
+            # the rest.  So the group's Real outputs are its instance's read buffer, and logging
+            # them is one slice copy (_make_reader)
+            read = getattr(inst, "names_of", {}).get("Real", [])
+            first = {name: k for k, name in enumerate(read)}
+            rows.sort(key=lambda r: (0, first[r[0]]) if r[0] in first else (1, 0) if r[1:4:2] == ("Real", "output") else (2, 0))
             fields = make_fields(rows)
             start = len(chosen)
             chosen += [(comp.name, f.variable) for f in fields]
@@ -209,39 +224,62 @@ class McapLogger:
         self.messages_written += 1
 
     def _make_reader(self, master):
-        """A function returning the logged values in order.  Fast path: one itemgetter per instance
-        on the value dict that ``Master.get`` reads (``master.instances[name].values``), ~20x
-        cheaper than a get() call per variable; any other master goes through ``get``."""
+        """A function writing the logged values of this step into a row of the block.  Fast
+        path, for this project's master: per instance, the Real outputs come from the numpy view
+        of its read buffer (one gather) and the rest (inputs the master set, Integer/Boolean
+        outputs) through one itemgetter on its value dict -- about 10x cheaper than building a
+        list; any other master goes through ``get``."""
         import operator
 
         try:
             parts = []
             for g in self.groups:
+                col = g["cols"].start
+                inst = master.instances[g["name"]]
                 names = [f.variable for f in g["fields"]]
-                values = master.instances[g["name"]].values
-                if not isinstance(values, dict) or not names:
+                real_names = inst.real_view()[0] if hasattr(inst, "real_view") else []
+                pos = {n: i for i, n in enumerate(real_names)}
+                from_view = [(col + k, pos[n]) for k, n in enumerate(names) if n in pos]
+                rest = [(col + k, n) for k, n in enumerate(names) if n not in pos]
+                if not isinstance(inst.values, dict) or not names:
                     raise AttributeError
-                parts.append((operator.itemgetter(*names), values, len(names) == 1))
+                parts.append((inst, np.array([c for c, _ in from_view], dtype=np.intp),
+                              np.array([p for _, p in from_view], dtype=np.intp),
+                              np.array([c for c, _ in rest], dtype=np.intp),
+                              operator.itemgetter(*[n for _, n in rest]) if rest else None, len(rest) == 1))
 
-            def read():
-                row = []
-                for getter, values, single in parts:
-                    got = getter(values)
-                    if single:
-                        row.append(got)
-                    else:
-                        row.extend(got)
-                return row
-            read()
-            return read
-        except (AttributeError, KeyError, TypeError):
+            # a group whose Real outputs are its instance's whole read set, in order (select
+            # arranges that for this master): one slice copy instead of a gather
+            plans = []
+            for inst, cols, positions, rest_cols, getter, single in parts:
+                k = len(cols)
+                whole = (k > 0 and k == len(inst.real_view()[0]) and np.array_equal(positions, np.arange(k))
+                         and np.array_equal(cols, np.arange(cols[0], cols[0] + k)))
+                plans.append((inst, slice(cols[0], cols[0] + k) if whole else cols, None if whole else positions,
+                              rest_cols, getter, single))
+
+            def fill(row):
+                for inst, cols, positions, rest_cols, getter, single in plans:
+                    if positions is None:
+                        row[cols] = inst.real_view()[1]
+                    elif len(cols):
+                        row[cols] = inst.real_view()[1][positions]
+                    if getter is not None:
+                        got = getter(inst.values)
+                        row[rest_cols] = (got,) if single else got
+            fill(np.empty(len(self.variables)))
+            return fill
+        except (AttributeError, KeyError, TypeError, IndexError, ValueError):
             get = master.get
-            return lambda: [get(i, v) for i, v in self._getters]
+
+            def fill_generic(row):
+                row[:] = [get(i, v) for i, v in self._getters]
+            return fill_generic
 
     def _record(self, master, t_ns: int) -> None:
         if self._reader is None:
             self._reader = self._make_reader(master)
-        self._buf[self._n] = self._reader()
+        self._reader(self._buf[self._n])
         self._t[self._n] = t_ns
         self._n += 1
         self.samples += 1

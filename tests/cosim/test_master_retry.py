@@ -67,7 +67,7 @@ class _FakeInstance:
                      coSimulation=NS(canGetAndSetFMUstate=True))
         self.log, self.pending_log = collections.deque(maxlen=10), []
         self.last_inputs, self.values, self.wanted = {}, {}, set()
-        self.slave, self.initialized, self.fatal = None, False, False
+        self.slave, self.initialized, self.fatal, self.may_roll_back = None, False, False, False
 
     def want(self, name):
         self.wanted.add(name)
@@ -85,6 +85,9 @@ class _FakeInstance:
 
     def read_outputs(self):
         self.values["y"] = self.slave.y
+
+    def do_step(self, t, h):
+        self.slave.doStep(t, h)
 
     def free(self):
         pass

@@ -7,7 +7,7 @@ import math
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi2 import FMU2Slave, fmi2Error
 
 from fmu_gearbox.fmu.build import FIXED_FMUS, build_fixed, build_gearbox
 
@@ -59,7 +59,7 @@ def test_nan_input_is_refused_with_a_message_naming_it(built, name, capfd):
     s.setReal([target.valueReference], [float("nan")])
     with pytest.raises(FMICallException) as err:
         s.doStep(0.0, 1e-3)
-    assert err.value.status == 2
+    assert err.value.status == fmi2Error
     assert target.name in capfd.readouterr().out
     s.terminate()
     s.freeInstance()

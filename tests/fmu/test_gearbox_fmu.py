@@ -10,6 +10,7 @@ import pytest
 
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2Error as FMI2_ERROR
 from fmpy.validation import validate_fmu
 
 from fmu_gearbox.fmu.build import build_gearbox
@@ -155,10 +156,11 @@ def _failing_instance(fmu, params):
 
 def test_bad_parameter_fails_initialization_naming_it_and_the_host_lives(fmus, capfd):
     err = _failing_instance(fmus["peng"], {"sun.causality": "glued"})
-    assert err.status in (3, 4)   # pythonfmu 0.7: an exception in a call is fmi2Fatal (see fmu/slave.py)
+    assert err.status == FMI2_ERROR   # the project's wrapper (fmu/native): fmi2Error, not fmi2Fatal
     log = capfd.readouterr()
     assert "sun.causality" in log.out + log.err
     err = _failing_instance(fmus["peng"], {"mesh.sun_planet.damping_ratio": 5.0})
+    assert err.status == FMI2_ERROR
     log = capfd.readouterr()
     assert "damping_ratio" in log.out + log.err
     # still alive: a good instance works after the failures
@@ -172,7 +174,7 @@ def test_nan_input_is_refused_with_a_message(fmus, capfd):
     inst.set("sun.torque_in", float("nan"))
     with pytest.raises(FMICallException) as err:
         inst.step(1e-3)
-    assert err.value.status == 2   # fmi2Discard: pythonfmu's only non-fatal failure status
+    assert err.value.status == FMI2_ERROR
     log = capfd.readouterr()
     assert "sun.torque_in" in log.out + log.err
     with pytest.raises(FMICallException):
@@ -184,8 +186,9 @@ def test_numerical_blow_up_is_refused_with_a_message(fmus, capfd):
     # an absurd torque on a free sun: the state leaves the finite range within a step
     inst = Instance(fmus["peng"], params=OPERATING)
     inst.set("sun.torque_in", 1e300)
-    with pytest.raises(FMICallException):
+    with pytest.raises(FMICallException) as err:
         inst.step(1e-3)
+    assert err.value.status == FMI2_ERROR
     log = capfd.readouterr()
     assert "non-finite" in log.out + log.err
     inst.close()
