@@ -1,14 +1,15 @@
 """Sweep throughput (`make bench`): 1 vs 2 LocalCluster workers, and the overhead per run.
 
 1. Speedup: the same 20-run sweep of systems/helicopter_loop (loop rate 0.5 ... 10 rad/s,
-   0.02 s simulated, every run a fresh child process) with 1 worker and with 2 workers; wall
+   0.02 s simulated, each worker's runs in its run process) with 1 worker and with 2 workers; wall
    time of ``run_sweep`` from submit to the last row written (cluster start included).
    Target: >= 1.8 x on 2 cores.
 2. Scheduling overhead per run: 200 runs of a trivial run function (returns a fixed summary at
    once) through the whole machinery -- job, Dask task on a 1-worker LocalCluster, metric
    lookup, row appended to the Parquet table -- wall time / runs.  Target: < 50 ms.
-3. Process cost per run: starting ``python -m fmu_gearbox.sweep.child`` for a job that fails
-   at once (test hook "raise"): interpreter start and imports, paid by every run.
+3. Process cost: starting a run process (``python -m fmu_gearbox.sweep.child --serve``) with a
+   job that fails at once (test hook "raise"), paid once per worker; and such a job in a warm
+   run process, paid by every run.
 4. The machine's own ceiling: a pure-Python CPU loop in 1 and in 2 processes at once (on a
    shared or SMT host 2 "cores" are not 2 x one core).
 
@@ -83,23 +84,26 @@ def overhead(tmp: Path) -> dict:
 
 
 def child_start(tmp: Path, n: int = 5) -> dict:
-    from fmu_gearbox.sweep.child import TEST_HOOK_ENV, RunFailure, run_in_child
+    """A job that fails at once (test hook "raise") in a new run process, and in a warm one."""
+    from fmu_gearbox.sweep.child import TEST_HOOK_ENV, RunProcess
 
     os.environ[TEST_HOOK_ENV] = json.dumps({"match": {"x.never": 1}, "how": "raise"})
-    times = []
+    cold, warm = [], []
     try:
         for _ in range(n):
             t0 = time.perf_counter()
-            try:
-                run_in_child({"system": ".", "sets": {"x.never": 1}})
-            except RunFailure:
-                pass
-            times.append(time.perf_counter() - t0)
+            proc = RunProcess()
+            proc.run({"system": str(ROOT / "systems" / "helicopter_loop"), "sets": {"x.never": 1}})
+            cold.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            proc.run({"system": str(ROOT / "systems" / "helicopter_loop"), "sets": {"x.never": 1}})
+            warm.append(time.perf_counter() - t0)
+            proc.close()
     finally:
         del os.environ[TEST_HOOK_ENV]
-    best = min(times)
-    print(f"  child process start (interpreter + imports, no FMU): {1e3 * best:.0f} ms (best of {n})", flush=True)
-    return {"best_ms": 1e3 * best, "all_ms": [1e3 * t for t in times]}
+    print(f"  run process: start + first job {1e3 * min(cold):.0f} ms, a job in a warm one {1e3 * min(warm):.1f} ms "
+          f"(best of {n})", flush=True)
+    return {"best_ms": 1e3 * min(cold), "all_ms": [1e3 * t for t in cold], "warm_job_ms": 1e3 * min(warm)}
 
 
 BURN = "import time\nt=time.perf_counter()\nx=0\nfor i in range(20_000_000): x+=i\nprint(time.perf_counter()-t)"

@@ -1,17 +1,23 @@
-"""One sweep run in a process of its own: ``python -m fmu_gearbox.sweep.child JOB.json RESULT.json``.
+"""Sweep runs in processes of their own: ``python -m fmu_gearbox.sweep.child --serve FD``.
 
-pythonfmu 0.7 corrupts the heap when many gearbox FMU instances live and die in one process
-(tests/cosim/conftest.py); one run per process is reliable.  So every run of a sweep is a fresh
-child process started by :func:`run_in_child` from inside the Dask task: a child that dies of a
-signal is reported as a native crash with its signal, and the Dask worker lives on.
+Every Dask worker keeps one *run process* (:func:`run_in_child`) and hands it one job after the
+other: the interpreter, the imports and the loaded compiled kernels are paid once per worker,
+not once per run (measured: about 1.3 s of a 1.6 s run of 0.02 s simulated was that start-up).
+The run process is still a process of its own: a native crash kills it, not the Dask worker; it
+is reported as a crash with its signal, and the next job gets a fresh run process.  Jobs whose
+FMUs carry pythonfmu 0.7's wrapper (built without a C compiler) get a fresh process each, since
+that wrapper corrupts the heap when many gearbox instances live and die in one process; the
+project's own wrapper does not (tests/fmu/test_native_wrapper.py).  A run process also ends
+after MAX_JOBS_PER_PROCESS jobs, and when its worker dies.
 
 The job (JSON): ``system`` (path), ``scenario`` (path or null), ``stop_time_s``, ``step_s``,
 ``algorithm``, ``sets`` {instance.variable: value}, ``signals`` [{name, variable, stat,
 after_s}], ``want_log`` (the summary needs the review of a log), ``log`` (where to keep the MCAP,
 or null: a temporary file), ``timeout_s``.  The result (JSON, written atomically):
-``{"ok": true, "summary": {...}}`` or ``{"ok": false, "error_type", "message", "user_error"}``.
-The child ends with ``os._exit`` right after writing it (the known crash at interpreter exit of a
-process that had gearbox FMUs would otherwise turn a good run into a crash).
+``{"ok": true, "summary": {...}}`` or ``{"ok": false, "error_type", "message", "user_error"}``,
+and ``reusable``: whether the process may take another job.  Protocol: the parent writes
+"JOB_PATH<TAB>RESULT_PATH" lines to the process's stdin; the process writes the result file and
+then one byte to the file descriptor FD (stdout stays free for whatever a model prints).
 
 Test hook: the environment variable ``FMU_GEARBOX_SWEEP_TEST_CRASH`` = JSON ``{"match":
 {instance.variable: value, ...}, "how": "abort" | "kill" | "raise" | "worker"}`` (or a list of
@@ -22,8 +28,10 @@ handled by the Dask task -- kill the worker process.
 
 from __future__ import annotations
 
+import atexit
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -134,10 +142,7 @@ def _write_atomic(path: Path, doc: dict) -> None:
     os.replace(tmp, path)
 
 
-def main(argv: list[str]) -> None:
-    job_path, result_path = Path(argv[0]), Path(argv[1])
-    _watch_parent()
-    job = json.loads(job_path.read_text())
+def _result_of(job: dict) -> dict:
     how = test_hook(job.get("sets", {}))
     if how == "abort":
         os.abort()
@@ -147,16 +152,51 @@ def main(argv: list[str]) -> None:
     try:
         if how == "raise":
             raise RuntimeError("test hook: this run raises")
-        result = {"ok": True, "summary": run_job(job)}
+        return {"ok": True, "summary": run_job(job)}
     except RunFailure as exc:
-        result = {"ok": False, "error_type": "RunFailure", "message": exc.message, "user_error": not exc.retryable}
+        return {"ok": False, "error_type": "RunFailure", "message": exc.message, "user_error": not exc.retryable}
     except BaseException as exc:  # noqa: BLE001 - every failure is reported, never dropped
-        result = {"ok": False, "error_type": type(exc).__name__, "message": str(exc),
-                  "user_error": isinstance(exc, ParameterError)}
-    _write_atomic(result_path, result)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(0)
+        return {"ok": False, "error_type": type(exc).__name__, "message": str(exc),
+                "user_error": isinstance(exc, ParameterError)}
+
+
+def own_wrapper_only(system: str) -> bool:
+    """Every FMU of the system carries the project's own FMI wrapper (fmu/native), so one
+    process may run many of its runs; False if any is pythonfmu's or cannot be read."""
+    import zipfile
+
+    from ..cosim import ssp
+    from ..cosim.run import resolve_system
+
+    try:
+        path = resolve_system(system)
+        desc = ssp.read_ssd(path)
+        base = path if path.is_dir() else path.parent
+        for comp in desc.components:
+            with zipfile.ZipFile(os.path.normpath(ssp.fmu_path(comp, base))) as z:
+                if "resources/bridge_paths.txt" not in z.namelist():
+                    return False
+    except Exception:  # noqa: BLE001 - unknown: be safe
+        return False
+    return True
+
+
+def serve(done_fd: int) -> None:
+    """The run process: jobs from stdin, one at a time, until stdin closes or a job's FMUs make
+    the process unfit for another one."""
+    _watch_parent()
+    for line in sys.stdin:
+        job_path, result_path = line.rstrip("\n").split("\t")
+        job = json.loads(Path(job_path).read_text())
+        result = _result_of(job)
+        result["reusable"] = own_wrapper_only(job["system"])
+        _write_atomic(Path(result_path), result)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.write(done_fd, b"\n")
+        if not result["reusable"]:
+            break
+    os._exit(0)   # not the interpreter's final collection (README, "One run per process")
 
 
 def _signal_name(num: int) -> str:
@@ -166,33 +206,111 @@ def _signal_name(num: int) -> str:
         return f"signal {num}"
 
 
-def run_in_child(job: dict) -> dict:
-    """Run ``job`` in a fresh Python process and return its summary; RunFailure otherwise.
-    The default run function of a sweep (picklable: a module-level function)."""
-    with tempfile.TemporaryDirectory(prefix="fmu-gearbox-sweep-") as tmp:
-        job_path, result_path = Path(tmp) / "job.json", Path(tmp) / "result.json"
+MAX_JOBS_PER_PROCESS = 200
+
+
+class RunProcess:
+    """One run process (see the module docstring) and the parent's side of its protocol."""
+
+    def __init__(self):
+        self.folder = Path(tempfile.mkdtemp(prefix="fmu-gearbox-runs-"))
+        self.stderr = open(self.folder / "stderr.txt", "w+b")
+        done_read, done_write = os.pipe()
+        self.proc = subprocess.Popen([sys.executable, "-m", "fmu_gearbox.sweep.child", "--serve", str(done_write)],
+                                     cwd=self.folder, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                     stderr=self.stderr, pass_fds=(done_write,), text=True)
+        os.close(done_write)
+        self.done = done_read
+        self.jobs = 0
+
+    def run(self, job: dict) -> dict:
+        """The result document of one job; RunFailure if the process dies or times out."""
+        import select
+
+        self.jobs += 1
+        job_path, result_path = self.folder / f"job{self.jobs}.json", self.folder / f"result{self.jobs}.json"
         job_path.write_text(json.dumps(job, default=str))
-        cmd = [sys.executable, "-m", "fmu_gearbox.sweep.child", str(job_path), str(result_path)]
+        stderr_at = self.stderr.seek(0, os.SEEK_END)
         timeout = job.get("timeout_s")
         try:
-            proc = subprocess.run(cmd, cwd=tmp, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                  stderr=subprocess.PIPE, timeout=timeout)
-        except subprocess.TimeoutExpired:
+            self.proc.stdin.write(f"{job_path}\t{result_path}\n")
+            self.proc.stdin.flush()
+            ready, _, _ = select.select([self.done], [], [], timeout)
+            signalled = bool(ready) and os.read(self.done, 1) == b"\n"
+        except (BrokenPipeError, OSError):
+            signalled = False
+            ready = [True]
+        if not ready:
+            self.close(kill=True)
             raise RunFailure("timeout", f"no result after {timeout} s; the run's process was killed",
-                             retryable=False) from None
-        if result_path.is_file():
-            result = json.loads(result_path.read_text())
-            if result["ok"]:
-                return result["summary"]
-            raise RunFailure("error", f"{result['error_type']}: {result['message']}",
-                             retryable=not result["user_error"])
-        tail = proc.stderr.decode(errors="replace")[-STDERR_TAIL:].strip()
-        tail = f"; stderr: ...{tail}" if tail else ""
-        if proc.returncode < 0:
-            sig = _signal_name(-proc.returncode)
-            raise RunFailure("crashed", f"native crash: the run's process died of {sig} (signal {-proc.returncode}){tail}")
-        raise RunFailure("crashed", f"the run's process exited with status {proc.returncode} and no result{tail}")
+                             retryable=False)
+        if not signalled:    # the process died before it answered
+            code = self.proc.wait()
+            self.stderr.seek(stderr_at)
+            tail = self.stderr.read().decode(errors="replace")[-STDERR_TAIL:].strip()
+            tail = f"; stderr: ...{tail}" if tail else ""
+            self.close()
+            if code < 0:
+                sig = _signal_name(-code)
+                raise RunFailure("crashed", f"native crash: the run's process died of {sig} (signal {-code}){tail}")
+            raise RunFailure("crashed", f"the run's process exited with status {code} and no result{tail}")
+        result = json.loads(result_path.read_text())
+        job_path.unlink(missing_ok=True)
+        result_path.unlink(missing_ok=True)
+        return result
+
+    def usable(self) -> bool:
+        return self.proc.poll() is None and self.jobs < MAX_JOBS_PER_PROCESS
+
+    def close(self, kill: bool = False) -> None:
+        if kill and self.proc.poll() is None:
+            self.proc.kill()
+        if self.proc.poll() is None:
+            try:
+                self.proc.stdin.close()
+                self.proc.wait(timeout=5)
+            except Exception:  # noqa: BLE001 - it is killed then
+                self.proc.kill()
+                self.proc.wait()
+        os.close(self.done)
+        self.stderr.close()
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+_PROCESS: list[RunProcess] = []      # this worker's run process (at most one)
+_LOCK = threading.Lock()
+
+
+def _close_process() -> None:
+    while _PROCESS:
+        _PROCESS.pop().close()
+
+
+atexit.register(_close_process)
+
+
+def run_in_child(job: dict) -> dict:
+    """Run ``job`` in this worker's run process and return its summary; RunFailure otherwise.
+    The default run function of a sweep (picklable: a module-level function)."""
+    with _LOCK:
+        if _PROCESS and not _PROCESS[0].usable():
+            _close_process()
+        if not _PROCESS:
+            _PROCESS.append(RunProcess())
+        process = _PROCESS[0]
+        try:
+            result = process.run(job)
+        except RunFailure:
+            _PROCESS.clear()          # closed by run()
+            raise
+        if not result.get("reusable"):
+            _close_process()
+    if result["ok"]:
+        return result["summary"]
+    raise RunFailure("error", f"{result['error_type']}: {result['message']}", retryable=not result["user_error"])
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    if sys.argv[1:2] != ["--serve"] or len(sys.argv) != 3:
+        sys.exit("usage: python -m fmu_gearbox.sweep.child --serve FD (started by run_in_child)")
+    serve(int(sys.argv[2]))

@@ -1,4 +1,4 @@
-"""Running a sweep on dask.distributed: points -> tasks -> one child process per run -> table.
+"""Running a sweep on dask.distributed: points -> tasks -> each worker's run process -> table.
 
 ``run_sweep(spec, out_dir, ...)``:
 
@@ -9,8 +9,8 @@
    runs do not race to build them), and that the set names and signal outputs exist;
 3. submits one task per point to a LocalCluster (one worker process per core,
    ``threads_per_worker=1``) or to the scheduler at ``scheduler`` (``tcp://HOST:PORT``); each task
-   (:func:`execute`) calls the run function -- by default :func:`.child.run_in_child`, a fresh
-   process per run -- retries crashes and simulation errors ``spec.retries`` times (user errors
+   (:func:`execute`) calls the run function -- by default :func:`.child.run_in_child`, the
+   worker's warm run process -- retries crashes and simulation errors ``spec.retries`` times (user errors
    and timeouts are not retried), looks the metrics up and returns a record; failures are records
    too, never dropped.  A run that kills its worker process is rescheduled by Dask up to
    ``spec.retries`` times (``distributed.scheduler.allowed-failures``) and then recorded as

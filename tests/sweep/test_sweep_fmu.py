@@ -1,7 +1,7 @@
-"""Sweeps of the real helicopter_loop system: every run in its own child process.
+"""Sweeps of the real helicopter_loop system, each worker's runs in a run process of its own.
 
-* a LocalCluster sweep gives exactly the metrics of the same runs made one by one (each in a
-  child process of its own, as pythonfmu 0.7 needs);
+* a LocalCluster sweep gives exactly the metrics of the same runs made one by one;
+* a run process that has made other runs gives a fresh process's numbers;
 * a run that raises, one whose process aborts and one that kills its Dask worker are reported
   with their cause while the others complete;
 * after an interrupted sweep (SIGINT to the CLI) --resume runs only the missing points.
@@ -19,7 +19,7 @@ from pathlib import Path
 
 
 from fmu_gearbox.sweep import load_spec, run_sweep
-from fmu_gearbox.sweep.child import TEST_HOOK_ENV, run_in_child
+from fmu_gearbox.sweep.child import TEST_HOOK_ENV, RunProcess, run_in_child
 from fmu_gearbox.sweep.metrics import extract
 from fmu_gearbox.sweep.runner import make_job, metric_paths
 
@@ -52,6 +52,28 @@ def test_cluster_sweep_equals_runs_one_by_one(sweep_lab, write_spec, tmp_path):
            for r in res.rows}
     assert lsc[(10.0, 20.0)] > lsc[(10.0, 0.0)]
     assert res.rows[0]["run.steps"] == 100
+
+
+def test_a_reused_run_process_gives_a_fresh_processs_numbers(sweep_lab, write_spec, tmp_path):
+    spec = load_spec(write_spec(heli_spec(sweep_lab, '[grid]\n"maneuver.rate_rad_s" = [10.0, 3.0]\n'
+                                                     '"gearbox.errors.planet_pin.tangential_um[1]" = [20.0, 0.0]\n'
+                                                     'mode = "zip"\n')))
+    paths = metric_paths(spec)
+    jobs = [make_job(spec, point, tmp_path / "out", False) for point in spec.points()]
+    reused = RunProcess()
+    try:
+        first, second = (reused.run(job) for job in jobs)
+        assert reused.jobs == 2 and reused.proc.poll() is None        # one process made both runs
+    finally:
+        reused.close()
+    fresh = RunProcess()
+    try:
+        alone = fresh.run(jobs[1])
+    finally:
+        fresh.close()
+    assert first["ok"] and second["ok"] and alone["ok"] and second["reusable"]
+    assert extract(second["summary"], paths) == extract(alone["summary"], paths)
+    assert extract(first["summary"], paths) != extract(second["summary"], paths)   # two different runs
 
 
 def test_failures_and_crashes_are_reported_while_the_others_complete(sweep_lab, write_spec, tmp_path, monkeypatch):
