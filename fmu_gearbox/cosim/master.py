@@ -138,7 +138,7 @@ class _Instance:
         self.names_of: dict[str, list[str]] = {t: [] for t in ssp.SSP_TYPES}
         self.values: dict[str, object] = {}
         self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array)
-        self._some_arrays: dict[tuple, tuple] = {}  # output names -> (vr array, value array, view)
+        self._some_arrays: dict[tuple, tuple] = {}  # output names -> (vr array, value array, view, positions)
         self._get_arrays = None                     # type -> (n, vr array, value array, numpy view, convert)
         self.slave = None
         self.initialized = False
@@ -152,6 +152,7 @@ class _Instance:
             self.names_of[v.type].append(name)
             self.read[v.type].append(v.valueReference)
             self._get_arrays = None     # rebuilt for the new read set
+            self._some_arrays.clear()
 
     def instantiate(self) -> None:
         from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
@@ -240,7 +241,10 @@ class _Instance:
 
     def read_some(self, names: tuple[str, ...]) -> None:
         """Read only these Real outputs (the feedthrough outputs re-read after inputs were set;
-        the full read set is read once per step)."""
+        the full read set is read once per step).  The full read buffer (real_view) gets the new
+        values too, so an observer reading it sees what get() returns."""
+        if self._get_arrays is None:
+            self._get_arrays = self._read_arrays()
         cached = self._some_arrays.get(names)
         if cached is None:
             import numpy as np
@@ -248,10 +252,13 @@ class _Instance:
 
             val_arr = (fmi2Real * len(names))()
             vrs = [self.variables[n].valueReference for n in names]
+            order = self.names_of["Real"]
+            positions = np.array([order.index(n) for n in names], dtype=np.intp)
             cached = self._some_arrays[names] = ((fmi2ValueReference * len(names))(*vrs), val_arr,
-                                                 np.ctypeslib.as_array(val_arr))
-        vr_arr, val_arr, view = cached
+                                                 np.ctypeslib.as_array(val_arr), positions)
+        vr_arr, val_arr, view, positions = cached
         self.raw_call("fmi2GetReal", vr_arr, len(names), val_arr)
+        self._get_arrays["Real"][3][positions] = view
         self.values.update(zip(names, view.tolist()))
 
     def raw_call(self, fname: str, *args) -> None:

@@ -66,8 +66,8 @@ class LoggedError(RuntimeError):
 
 
 class Values(MutableMapping):
-    """The variables' values by name.  Real and Integer values live in the bridge arrays (so the
-    compiled wrapper and Python see the same numbers); Boolean and String values in a dict."""
+    """The variables' values by name.  Real, Integer and Boolean values live in the bridge
+    arrays (so the compiled wrapper and Python see the same numbers); String values in a dict."""
 
     def __init__(self, reals: np.ndarray, integers: np.ndarray, booleans: np.ndarray, real_slot: dict,
                  integer_slot: dict, boolean_slot: dict):

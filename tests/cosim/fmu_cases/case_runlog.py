@@ -1,5 +1,6 @@
 """MCAP logging of real co-simulation runs (FMU instances; one test per process, see
-test_fmu_cases.py): a logged helicopter_loop run against the master's own values, a run killed
+test_fmu_cases.py): a logged helicopter_loop run against the master's own values, the logged
+feedthrough outputs of the double-row system, a run killed
 with SIGKILL, and a gravity-only wind-turbine stage whose spectrum must show the carrier line."""
 
 from __future__ import annotations
@@ -85,6 +86,34 @@ def test_logged_helicopter_loop_equals_the_masters_values(heli_dir, tmp_path):
     assert abs(s["power_balance_error"]) < 0.01
     assert s["transmission_error_m"]["sun_to_carrier_peak_to_peak"] == pytest.approx(
         float(np.ptp(g("te_sun_to_carrier"))), rel=1e-12)
+
+
+def test_logged_feedthrough_outputs_are_the_values_handed_on(lab, tmp_path):
+    # eecs_double_row: the ShaftJunction's torque is the sum of its inputs (direct feedthrough),
+    # re-read after the inputs are set within a communication point; the log must hold that
+    # value, the one the master handed on, not the one read before the inputs changed
+    system = lab / "systems" / "eecs_double_row"
+    master = Master(read_ssd(system), system, 25_000)
+    logger = McapLogger(tmp_path / "eecs.mcap", run_info={})
+    master.add_observer(logger)
+    mirror = _Mirror(logger)
+    master.add_observer(mirror)
+    master.run(2_000_000)
+    values = np.array(mirror.values)
+    col = {v: j for j, v in enumerate(mirror.variables)}
+    junctions = [name for name, inst in master.instances.items() if "torque_in[1]" in inst.variables]
+    assert junctions
+    with RunLog(tmp_path / "eecs.mcap") as log:
+        for inst in log.instances():
+            t, cols = log.read_instance(inst)
+            for v, arr in cols.items():
+                assert np.array_equal(arr.astype(float), values[:, col[(inst, v)]]), (inst, v)
+        for name in junctions:
+            _t, cols = log.read_instance(name)
+            given = [cols[f"torque_in[{i}]"] for i in (1, 2, 3) if f"torque_in[{i}]" in cols]   # connected ones
+            assert len(given) >= 2
+            assert np.array_equal(cols["torque"], sum(given))     # the sum of the inputs it was given
+            assert np.ptp(cols["torque"][1:]) > 0.01                # and a torque that changes, to sum
 
 
 KILL_SCRIPT = r"""
