@@ -294,14 +294,18 @@ class Simulator:
         for j, r in ((0, data.P[L.P_RC]), (1, data.P[L.P_RBR]), (2, data.P[L.P_RBS])):
             scale[3 * j + 2] = 1e-6 / r
         scale[11::3] = 1e-6 / data.P[L.P_RBP]
-        for _ in range(3):
-            r0 = residual(q)
-            jac = np.empty((nq, nq))
-            for i in range(nq):
-                dq = np.zeros(nq)
-                dq[i] = scale[i]
-                jac[:, i] = (residual(q + dq) - residual(q - dq)) / (2 * scale[i])
-            step, *_ = np.linalg.lstsq(jac, -r0, rcond=1e-12)
+        # Chord iterations: the Jacobian (central differences, 2 nq residuals) is built once, at
+        # q = 0, and reused.  The mean linear model is linear in q up to the small-angle terms,
+        # so the first step lands within rounding and the second confirms it; rebuilding the
+        # Jacobian every iteration (as first written) cost 3 x (1 + 2 nq) reference residuals,
+        # 0.14 s per initialization and most of a short sweep run's time.
+        jac = np.empty((nq, nq))
+        for i in range(nq):
+            dq = np.zeros(nq)
+            dq[i] = scale[i]
+            jac[:, i] = (residual(q + dq) - residual(q - dq)) / (2 * scale[i])
+        for _ in range(8):
+            step, *_ = np.linalg.lstsq(jac, -residual(q), rcond=1e-12)
             q = q + step
             if np.max(np.abs(step / scale)) < 1e-9:
                 break
