@@ -136,18 +136,27 @@ class _Instance:
         self.last_inputs: dict[str, object] = {}
         self.read: dict[str, list[int]] = {t: [] for t in ssp.SSP_TYPES}   # vrs read after a step
         self.names_of: dict[str, list[str]] = {t: [] for t in ssp.SSP_TYPES}
-        self.values: dict[str, object] = {}
+        self.values: dict[str, object] = {}         # linked outputs, inputs set, Integer/Boolean/String reads
+        self.linked: list[str] = []                  # outputs that are a connection's source
         self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array)
         self._some_arrays: dict[tuple, tuple] = {}  # output names -> (vr array, value array, view, positions)
         self._get_arrays = None                     # type -> (n, vr array, value array, numpy view, convert)
+        self.real_position: dict[str, int] = {}      # Real read set: name -> index in the read buffer
+        self.linked_reals: list[str] = []
+        self._linked_positions = None
         self.slave = None
         self.initialized = False
         self.fatal = False
         self.may_roll_back = False   # set by a master with step retries
         self.unzip_dir = extract(str(path))
 
-    def want(self, name: str) -> None:
+    def want(self, name: str, linked: bool = False) -> None:
+        """Add ``name`` to the read set; ``linked``: a connection's source, which the master
+        itself reads from ``values`` (the other Real reads are served from the read buffer)."""
         v = self.variables[name]
+        if linked and name not in self.linked:
+            self.linked.append(name)
+            self._get_arrays = None
         if name not in self.names_of[v.type]:
             self.names_of[v.type].append(name)
             self.read[v.type].append(v.valueReference)
@@ -236,6 +245,11 @@ class _Instance:
                 self.values.update(zip(self.names_of[typ], s.getString(self.read[typ])))
                 continue
             self.raw_call("fmi2Get" + typ, vr_arr, n, val_arr)
+            if typ == "Real":
+                # only what the master reads itself goes through the dict (real_value serves the rest)
+                if self._linked_positions is not None:
+                    self.values.update(zip(self.linked_reals, view[self._linked_positions].tolist()))
+                continue
             values = view.tolist()
             self.values.update(zip(self.names_of[typ], values if convert is None else map(convert, values)))
 
@@ -278,6 +292,12 @@ class _Instance:
         import numpy as np
         from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
 
+        order = self.names_of["Real"]
+        self.real_position = {name: i for i, name in enumerate(order)}
+        self.linked_reals = [n for n in self.linked if n in self.real_position]
+        self._linked_positions = (np.array([self.real_position[n] for n in self.linked_reals], dtype=np.intp)
+                                  if self.linked_reals else None)
+
         arrays = {}
         for typ, ctype, convert in (("Real", fmi2Real, None), ("Integer", fmi2Integer, None),
                                     ("Boolean", fmi2Boolean, bool), ("String", None, None)):
@@ -290,6 +310,14 @@ class _Instance:
             val_arr = (ctype * len(vrs))()
             arrays[typ] = (len(vrs), (fmi2ValueReference * len(vrs))(*vrs), val_arr, np.ctypeslib.as_array(val_arr), convert)
         return arrays
+
+    def real_value(self, name: str):
+        """The last value read of a Real output in the read set (KeyError if it is not in it or
+        nothing was read yet)."""
+        got = self._get_arrays.get("Real") if self._get_arrays else None
+        if got is None:
+            raise KeyError(name)
+        return float(got[3][self.real_position[name]])
 
     def real_view(self):
         """(names, values) of the Real outputs read last: a numpy view of the read buffer, valid
@@ -477,7 +505,13 @@ class Master:
     def get(self, instance: str, variable: str):
         """The latest value of a connected or requested output, or of an input the master set."""
         try:
-            return self.instances[instance].values[variable]
+            inst = self.instances[instance]
+            if variable in inst.names_of["Real"]:
+                try:
+                    return inst.real_value(variable)
+                except KeyError:
+                    pass        # not read yet: what the master set, if it did
+            return inst.values[variable]
         except KeyError:
             raise ParameterError(f"{instance}.{variable}: not read by the master; name it in an "
                                  f"observer's variables (only connected or requested outputs are read)") from None
@@ -515,7 +549,7 @@ class Master:
                 inst.may_roll_back = True
         for conn in self.system.connections:
             src, dst = self.instances[conn.start_element], self.instances[conn.end_element]
-            src.want(conn.start_connector)
+            src.want(conn.start_connector, linked=True)
             # a speed port's angle input is extrapolated by the FMU itself with its speed input
             # (the shaft-port convention), so the master leaves it alone
             extrapolate = self.extrapolation and conn.type == "Real" and not conn.end_connector.endswith(".angle_in")

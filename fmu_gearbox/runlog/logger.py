@@ -300,8 +300,8 @@ class McapLogger:
                 for k, data in zip(pick, g["codec"].encode_samples(t[pick], block[pick])):
                     self._add(g["sample_id"], int(t[k]), data)
         if self.frames and self._tf_plan and len(pick):
-            for k in pick:
-                self._add(self._tf_channel, int(t[k]), self._frame_transforms(int(t[k]), rows[k]))
+            for k, data in zip(pick, self._frame_transforms(t[pick], rows[pick])):
+                self._add(self._tf_channel, int(t[k]), data)
         self._n = 0
 
     # -- set-up --------------------------------------------------------------------------------------
@@ -310,6 +310,7 @@ class McapLogger:
 
         w = self._writer
         self._tf_plan = []
+        self._tf_cache = None
         for g in self.groups:
             package = f"{PACKAGE}.{identifier(g['name'])}"
             sid = w.register_schema(f"{package}.Batch", "protobuf", file_descriptor_set(package, g["fields"]))
@@ -346,24 +347,41 @@ class McapLogger:
         return {"name": g["name"], "members": [(m, col(f"{m}.angle")) for m in ("carrier", "sun", "ring")],
                 "planets": planets, "info": info}
 
-    def _frame_transforms(self, t_ns: int, row: np.ndarray) -> bytes:
-        from foxglove.messages import FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3
+    def _frame_transforms(self, t_ns: np.ndarray, rows: np.ndarray) -> list[bytes]:
+        """One FrameTransforms message per row: each member and planet turned about z by its
+        angle (rows: the block's picked samples).  The frames' names and offsets are built
+        once (_tf_frames) and the rotations of all rows at once."""
+        from foxglove.messages import FrameTransform, FrameTransforms, Quaternion, Timestamp
 
-        ts = Timestamp(sec=t_ns // 1_000_000_000, nsec=t_ns % 1_000_000_000)
+        frames, cols = self._tf_frames()
+        half = 0.5 * np.where(cols >= 0, rows[:, np.maximum(cols, 0)], 0.0)
+        sin, cos = np.sin(half).tolist(), np.cos(half).tolist()
         out = []
+        for k, t in enumerate(t_ns.tolist()):
+            ts = Timestamp(sec=t // 1_000_000_000, nsec=t % 1_000_000_000)
+            s_k, c_k = sin[k], cos[k]
+            out.append(FrameTransforms(transforms=[
+                FrameTransform(timestamp=ts, parent_frame_id=parent, child_frame_id=child, translation=offset,
+                               rotation=Quaternion(x=0.0, y=0.0, z=s_k[j], w=c_k[j]))
+                for j, (parent, child, offset) in enumerate(frames)]).encode())
+        return out
 
-        def rot(col):
-            a = float(row[col]) if col is not None else 0.0
-            return Quaternion(x=0.0, y=0.0, z=math.sin(0.5 * a), w=math.cos(0.5 * a))
+    def _tf_frames(self):
+        """(parent, child, translation) of every frame of /tf and the row column of its angle
+        (-1: none), from _tf_plan; built once."""
+        if getattr(self, "_tf_cache", None) is None:
+            from foxglove.messages import Vector3
 
-        for plan in self._tf_plan:
-            for member, col in plan["members"]:
-                out.append(FrameTransform(timestamp=ts, parent_frame_id="world", child_frame_id=f"{plan['name']}/{member}",
-                                          translation=Vector3(x=0.0, y=0.0, z=0.0), rotation=rot(col)))
-            for frame, x, y, col in plan["planets"]:
-                out.append(FrameTransform(timestamp=ts, parent_frame_id=f"{plan['name']}/carrier", child_frame_id=frame,
-                                          translation=Vector3(x=x, y=y, z=0.0), rotation=rot(col)))
-        return FrameTransforms(transforms=out).encode()
+            frames, cols = [], []
+            for plan in self._tf_plan:
+                for member, col in plan["members"]:
+                    frames.append(("world", f"{plan['name']}/{member}", Vector3(x=0.0, y=0.0, z=0.0)))
+                    cols.append(-1 if col is None else col)
+                for frame, x, y, col in plan["planets"]:
+                    frames.append((f"{plan['name']}/carrier", frame, Vector3(x=x, y=y, z=0.0)))
+                    cols.append(-1 if col is None else col)
+            self._tf_cache = (frames, np.array(cols, dtype=np.intp))
+        return self._tf_cache
 
     def _write_scene(self) -> None:
         if self._scene_channel is None:
