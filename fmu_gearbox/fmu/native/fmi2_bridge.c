@@ -349,6 +349,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
               fmuResourceLocation ? fmuResourceLocation : "(null)");
         free(in->name); free(in); return NULL;
     }
+    /* built against one Python's headers: another one in the host would crash on the first
+     * object touched, so refuse it with a message instead */
+    char built_for[16];
+    snprintf(built_for, sizeof built_for, "%d.%d.", PY_MAJOR_VERSION, PY_MINOR_VERSION);
+    if (Py_IsInitialized() && strncmp(Py_GetVersion(), built_for, strlen(built_for)) != 0) {
+        emitf(in, fmi2Error, "fmi2Instantiate: this FMU was built for Python %s and the host runs Python %.20s; "
+              "rebuild it with fmu-gearbox build under the host's Python", PY_VERSION, Py_GetVersion());
+        free(in->resources); free(in->name); free(in); return NULL;
+    }
     if (!Py_IsInitialized()) start_python(in->resources);
     if (!Py_IsInitialized()) {
         emitf(in, fmi2Error, "fmi2Instantiate: could not start Python (set PYTHONHOME to a Python %s installation)",
