@@ -85,3 +85,24 @@ def test_a_host_without_python_runs_the_fmu_and_gets_fmpys_numbers(fmus, tmp_pat
     ref = simulate_fmu(str(fmu), stop_time=0.1, step_size=1e-3, output=["gravity_y", "gravity_z"])
     assert got == pytest.approx([ref["gravity_y"][-1], ref["gravity_z"][-1]], rel=1e-9, abs=1e-12)
     assert any(abs(g) > 1.0 for g in got)   # gravity is there, not an untouched zero
+
+
+def test_pythonfmus_wrapper_as_fallback_gives_the_same_numbers(fmus, tmp_path, monkeypatch):
+    # the same slave behind the other wrapper (a build without a C compiler gets it): the
+    # outputs of a loaded run must agree bit for bit, which checks the arrays' bookkeeping
+    # (inputs in, outputs out, integers) against pythonfmu's per-value getters and setters
+    monkeypatch.setenv("FMU_GEARBOX_WRAPPER", "pythonfmu")
+    monkeypatch.setattr(native, "_CACHE", {})
+    fallback = build_gearbox("peng2022-loop", tmp_path)
+    monkeypatch.setattr(native, "_CACHE", {})
+    with zipfile.ZipFile(fallback) as z:
+        assert "resources/bridge_paths.txt" not in z.namelist()
+    outputs = ["sun.speed", "carrier.angle", "ring.torque", "sun_planet[1].force", "ring_planet[3].te",
+               "sun_planet[2].contact", "lsc_cycle", "planet[1].bearing_radial"]
+    start = {"nominal.speed_rpm": 4000.0, "nominal.output_torque_Nm": 2800.0, "sun.torque_in": 680.0,
+             "carrier.torque_in": -2800.0, "gravity_y": -9.81, "angular_velocity_z": 3.0}
+    runs = [simulate_fmu(str(f), stop_time=0.01, step_size=1e-4, start_values=start, output=outputs)
+            for f in (fmus["gearbox"], fallback)]
+    for name in outputs:
+        assert runs[0][name].tolist() == runs[1][name].tolist(), name
+    assert abs(runs[0]["sun_planet[1].force"]).max() > 100.0     # a loaded run
