@@ -72,6 +72,8 @@ def print_summary(summary: dict) -> None:
           + (f", real-time factor {rtf:.3g}" if rtf else ""))
     if run["interrupted"]:
         print("interrupted: the log ends at the last complete step")
+    if "summary_unavailable" in summary:
+        print(f"no summary: {summary['summary_unavailable']}")
     for loop in run["algebraic_loops"]:
         print(f"algebraic loop (lagged one step): {loop}")
     if run["rejected_steps"]:

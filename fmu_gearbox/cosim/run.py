@@ -268,7 +268,12 @@ def run_system(system: str | Path, *, scenario: str | Path | scenario_mod.Scenar
     summary: dict = {}
     if log_path is not None and master.step_count > 0:
         from ..review import summarize_file
-        summary = summarize_file(log_path)
+        try:
+            summary = summarize_file(log_path)
+        except ParameterError as exc:
+            # a run too short to review (stopped by Ctrl-C at its first steps, say) still has
+            # its log and its run section; the reason stands where the summary would
+            summary = {"summary_unavailable": str(exc)}
     summary["run"] = {"system": desc.name, "scenario": scen.name, "algorithm": algorithm, "extrapolation": extrapolate,
                       "step_s": step_ns / 1e9, "stop_time_s": master.time_ns / 1e9, "steps": master.step_count,
                       "wall_time_s": wall, "real_time_factor": (master.time_ns / 1e9) / wall if wall > 0 else None,

@@ -133,13 +133,12 @@ class ManeuverSlave(SafeSlave):
         self.time = t + h
 
     def publish(self) -> None:
+        if getattr(self, "_write_outputs", None) is None:
+            self._write_outputs = self.output_writer([f"{name}_{c}" for name, _u, _d in SIGNALS for c in "xyz"]
+                                                     + ["roll", "pitch", "yaw"])
         bm = mv.base_motion(self.maneuver, self.time)
-        v = self.values
-        for name, _unit, _desc in SIGNALS:
-            vec = getattr(bm, name)
-            for i, c in enumerate("xyz"):
-                v[f"{name}_{c}"] = float(vec[i])
-        v["roll"], v["pitch"], v["yaw"] = _euler_zyx(mv.attitude(self.maneuver, self.time))
+        values = [float(x) for name, _u, _d in SIGNALS for x in getattr(bm, name)]
+        self._write_outputs(values + list(_euler_zyx(mv.attitude(self.maneuver, self.time))))
 
     # -- state ------------------------------------------------------------------------------------
     def model_state(self):

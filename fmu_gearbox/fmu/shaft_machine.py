@@ -124,6 +124,7 @@ class ShaftMachineSlave(SafeSlave):
             raise ParameterError(renamed) from None
         self.model = self.model_class(record)
         self.causality = causality
+        self._write_outputs = None   # publish's writer, made on first use
         if causality == "torque":
             self._port_inputs = [("shaft_torque_Nm", f"{PORT}.torque_in")]
         else:
@@ -146,15 +147,14 @@ class ShaftMachineSlave(SafeSlave):
 
     def publish(self) -> None:
         out = self.model.outputs()
-        v = self.values
-        for key, name in _PORT_OUTPUTS.items():
-            v[name] = out[key]
-        if self.causality == "torque":
-            v[f"{PORT}.torque"] = self.model.inputs["shaft_torque_Nm"]    # the applied torque, echoed
-        else:
-            v[f"{PORT}.torque"] = out["shaft_torque_Nm"]                  # coupling torque on the connected body
-        for key, name in self._outputs:
-            v[name] = out[key]
+        if self._write_outputs is None:
+            keys = list(_PORT_OUTPUTS) + [key for key, _ in self._outputs]
+            names = list(_PORT_OUTPUTS.values()) + [name for _, name in self._outputs] + [f"{PORT}.torque"]
+            self._write_outputs, self._keys = self.output_writer(names), keys
+        # the port torque: the applied torque echoed (torque causality) or the coupling's torque
+        # on the connected body (speed causality)
+        torque = self.model.inputs["shaft_torque_Nm"] if self.causality == "torque" else out["shaft_torque_Nm"]
+        self._write_outputs([out[k] for k in self._keys] + [torque])
 
     # -- state ------------------------------------------------------------------------------------
     def model_state(self):

@@ -147,6 +147,7 @@ class SafeSlave(Fmi2Slave):
         """The value arrays and kinds of the bridge protocol (module docstring)."""
         n = max(self.vars) + 1 if self.vars else 0
         self.vr = {var.name: vr for vr, var in self.vars.items()}
+        self._kind_of = {var.name: var.kind for var in self.declared}
         self.bridge_reals = np.zeros(n, dtype=np.float64)
         self.bridge_integers = np.zeros(n, dtype=np.intc)
         self.bridge_booleans = np.zeros(n, dtype=np.intc)
@@ -166,6 +167,25 @@ class SafeSlave(Fmi2Slave):
         self._is_real = np.frombuffer(self.bridge_real_kinds, dtype=np.uint8) != KIND_NONE
         self.values = Values(self.bridge_reals, self.bridge_integers, self.bridge_booleans, real_slot,
                              integer_slot, boolean_slot)
+
+    def output_writer(self, names: list[str]):
+        """A function writing values (a sequence, in the order of ``names``) into the value
+        arrays: one gather per type instead of a Values lookup per name (a publish runs after
+        every step)."""
+        groups = []
+        for kind, array in ((REAL, self.bridge_reals), (INTEGER, self.bridge_integers), (BOOLEAN, self.bridge_booleans)):
+            pos = [i for i, n in enumerate(names) if self._kind_of[n] == kind]
+            if pos:
+                groups.append((array, np.array([self.vr[names[i]] for i in pos], dtype=np.intp), pos,
+                               pos == list(range(len(names)))))
+        others = [n for n in names if self._kind_of[n] not in (REAL, INTEGER, BOOLEAN)]
+        if others:
+            raise ValueError(f"output_writer: {others[0]!r} is a String (write it through values)")
+
+        def write(values) -> None:
+            for array, vrs, pos, whole in groups:
+                array[vrs] = values if whole else [values[i] for i in pos]
+        return write
 
     def bridge_refresh(self) -> None:
         self.stale = False

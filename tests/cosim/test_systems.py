@@ -191,6 +191,19 @@ def test_seed003_double_row_shares_its_shafts_through_the_junctions(lab):
     assert np.mean(s["row2.carrier.speed"][half]) == pytest.approx(ratio * np.mean(s["motor.shaft.speed"][half]), rel=1e-3)
 
 
+def test_a_run_too_short_to_review_keeps_its_log_and_says_why(lab, tmp_path):
+    # one 0.1 ms step: 2 samples (an interrupt at the first steps gives the same); the run
+    # section and the log stay, the summary is replaced by its reason
+    log = tmp_path / "short.mcap"
+    proc = subprocess.run([sys.executable, "-m", "fmu_gearbox.cli.main", "run", "helicopter_loop", "--stop-time",
+                           "0.0001", "--out", str(log), "--quiet"], cwd=lab, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "1 steps" in proc.stdout
+    assert "no summary:" in proc.stdout and "a summary needs at least 3" in proc.stdout
+    from fmu_gearbox.review.reader import RunLog
+    assert RunLog(log).metadata["run_end"]["steps"] == "1"
+
+
 @pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
 def test_an_interrupted_run_stops_cleanly_with_a_valid_log(lab, tmp_path, sig):
     import signal
@@ -202,7 +215,8 @@ def test_an_interrupted_run_stops_cleanly_with_a_valid_log(lab, tmp_path, sig):
     proc = subprocess.Popen([sys.executable, "-m", "fmu_gearbox.cli.main", "run", "helicopter_loop", "--stop-time", "5",
                              "--out", str(log), "--quiet"], cwd=lab, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
-    while not (log.exists() and log.stat().st_size > 100_000) and time.monotonic() < deadline:
+    # past the attachments (~100 kB, written at the start): the run is under way
+    while not (log.exists() and log.stat().st_size > 300_000) and time.monotonic() < deadline:
         time.sleep(0.2)
     proc.send_signal(getattr(signal, sig))
     out, err = proc.communicate(timeout=120)
