@@ -8,8 +8,9 @@ scenario as manipulator and the MCAP logger and a progress bar as observers, and
 :class:`RunOutcome` whose ``summary`` has the keys of ``fmu-gearbox simulate --json`` (computed
 from the written log by ``fmu_gearbox.review``) plus a ``run`` section.
 
-One run per process is the safe use of pythonfmu FMUs (see tests/cosim/test_fmu_cases.py):
-the CLI is one process per run and every sweep task starts a process of its own.
+Runs stay out of the caller's process (a native crash costs the run, not the session; FMUs with
+pythonfmu's fallback wrapper need it, tests/cosim/test_fmu_cases.py): the CLI is one process per
+run, and each sweep worker hands its runs to a run process of its own (sweep/child.py).
 """
 
 from __future__ import annotations

@@ -196,7 +196,7 @@ def serve(done_fd: int) -> None:
         os.write(done_fd, b"\n")
         if not result["reusable"]:
             break
-    os._exit(0)   # not the interpreter's final collection (README, "One run per process")
+    os._exit(0)   # not the interpreter's final collection (README, "Runs in processes of their own")
 
 
 def _signal_name(num: int) -> str:

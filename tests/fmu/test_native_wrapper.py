@@ -33,7 +33,7 @@ def test_every_fmu_carries_the_compiled_wrapper(fmus):
 
 
 def test_many_instances_with_failed_initializations_live_in_one_process(fmus):
-    # pythonfmu 0.7's wrapper crashed 5 of 5 such processes (README, "One run per process")
+    # pythonfmu 0.7's wrapper crashed 5 of 5 such processes (README, "Runs in processes of their own")
     script = textwrap.dedent(f"""
         import gc
         from fmpy import extract, read_model_description
