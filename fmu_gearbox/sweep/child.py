@@ -20,10 +20,10 @@ and ``reusable``: whether the process may take another job.  Protocol: the paren
 then one byte to the file descriptor FD (stdout stays free for whatever a model prints).
 
 Test hook: the environment variable ``FMU_GEARBOX_SWEEP_TEST_CRASH`` = JSON ``{"match":
-{instance.variable: value, ...}, "how": "abort" | "kill" | "raise" | "worker"}`` (or a list of
-such rules) makes a run whose
-``sets`` contain those values abort (SIGABRT), kill itself (SIGKILL), raise, or -- "worker",
-handled by the Dask task -- kill the worker process.
+{instance.variable: value, ...}, "how": "abort" | "kill" | "raise" | "hang" | "worker"}`` (or a
+list of such rules) makes a run whose ``sets`` contain those values abort (SIGABRT), kill itself
+(SIGKILL), raise, hang for an hour, or -- "worker", handled by the Dask task -- kill the worker
+process.
 """
 
 from __future__ import annotations
@@ -148,6 +148,8 @@ def _result_of(job: dict) -> dict:
         os.abort()
     if how == "kill":
         os.kill(os.getpid(), signal.SIGKILL)
+    if how == "hang":
+        time.sleep(3600)
     from ..errors import ParameterError
     try:
         if how == "raise":

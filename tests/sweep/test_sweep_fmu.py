@@ -122,3 +122,38 @@ def test_resume_after_an_interrupted_sweep_runs_only_the_missing_points(sweep_la
     assert [r["status"] for r in res.rows] == ["ok"] * 4
     for rid, row in done_before.items():
         assert res.rows[[p.run_id for p in res.points].index(rid)] == row
+
+
+def test_a_hung_or_crashed_run_costs_its_run_process_and_the_next_run_gets_a_new_one(sweep_lab, monkeypatch):
+    from fmu_gearbox.sweep import child
+
+    heli = str(sweep_lab / "systems" / "helicopter_loop")
+    hook = [{"match": {"x.hang": 1}, "how": "hang"}, {"match": {"x.abort": 1}, "how": "abort"},
+            {"match": {"x.fail": 1}, "how": "raise"}]
+    monkeypatch.setenv(TEST_HOOK_ENV, json.dumps(hook))
+    child._close_process()
+
+    def pid():
+        return child._PROCESS[0].proc.pid if child._PROCESS else None
+
+    def failure(job):
+        try:
+            run_in_child(job)
+        except child.RunFailure as exc:
+            return exc
+        raise AssertionError("the run did not fail")
+
+    err = failure({"system": heli, "sets": {"x.fail": 1}})
+    assert err.status == "error" and "test hook: this run raises" in err.message
+    first = pid()
+    assert first is not None                        # a raising run keeps its process
+    t0 = time.monotonic()
+    err = failure({"system": heli, "sets": {"x.hang": 1}, "timeout_s": 2.0})
+    assert err.status == "timeout" and not err.retryable and time.monotonic() - t0 < 30
+    assert pid() is None                            # killed with its run
+    err = failure({"system": heli, "sets": {"x.abort": 1}})
+    assert err.status == "crashed" and "SIGABRT" in err.message
+    assert pid() is None
+    err = failure({"system": heli, "sets": {"x.fail": 1}})   # a new process takes the next run
+    assert err.status == "error" and pid() not in (None, first)
+    child._close_process()
