@@ -136,7 +136,12 @@ class McapLogger:
             # them is one slice copy (_make_reader)
             read = getattr(inst, "names_of", {}).get("Real", [])
             first = {name: k for k, name in enumerate(read)}
-            rows.sort(key=lambda r: (0, first[r[0]]) if r[0] in first else (1, 0) if r[1:4:2] == ("Real", "output") else (2, 0))
+            def rank(row):
+                name, typ, _unit, causality = row
+                if name in first:
+                    return (0, first[name])
+                return (1, 0) if (typ, causality) == ("Real", "output") else (2, 0)
+            rows.sort(key=rank)
             fields = make_fields(rows)
             start = len(chosen)
             chosen += [(comp.name, f.variable) for f in fields]
