@@ -11,7 +11,6 @@ pythonfmu's DLL.
 
 from __future__ import annotations
 
-import atexit
 import os
 import platform
 import shutil
@@ -65,16 +64,15 @@ def bridge_library() -> tuple[bytes | None, str]:
             result = (None, "no C compiler (cc, gcc, clang or $CC) found: pythonfmu's prebuilt wrapper, "
                             "which reports failures as fmi2Fatal/fmi2Discard instead of fmi2Error")
         else:
-            folder = Path(tempfile.mkdtemp(prefix="fmu_gearbox_bridge_"))
-            atexit.register(shutil.rmtree, folder, True)
-            out = folder / "fmi2_bridge.so"
-            cmd = _compile_command(cc, out)
-            proc = subprocess.run(cmd, capture_output=True, text=True)
-            if proc.returncode != 0:
-                result = (None, f"compiling {SOURCE.name} failed ({' '.join(cmd)}):\n{proc.stderr.strip()}\n"
-                                "using pythonfmu's prebuilt wrapper")
-            else:
-                result = (out.read_bytes(), f"native wrapper compiled with {Path(cc).name}")
+            with tempfile.TemporaryDirectory(prefix="fmu_gearbox_bridge_") as folder:
+                out = Path(folder) / "fmi2_bridge.so"
+                cmd = _compile_command(cc, out)
+                proc = subprocess.run(cmd, capture_output=True, text=True)
+                if proc.returncode != 0:
+                    result = (None, f"compiling {SOURCE.name} failed ({' '.join(cmd)}):\n{proc.stderr.strip()}\n"
+                                    "using pythonfmu's prebuilt wrapper")
+                else:
+                    result = (out.read_bytes(), f"native wrapper compiled with {Path(cc).name}")
     _CACHE["bridge"] = result
     return result
 

@@ -330,6 +330,14 @@ static void start_python(const char *resources) {
     PyEval_SaveThread();   /* every entry point takes the GIL with PyGILState_Ensure */
 }
 
+/* Free what fmi2Instantiate allocated besides the slave (after a logged failure, or at the end). */
+static fmi2Component discard(Instance *in) {
+    free(in->resources);
+    free(in->name);
+    free(in);
+    return NULL;
+}
+
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                               fmi2Boolean visible, fmi2Boolean loggingOn) {
@@ -341,13 +349,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     in->log_ok_messages = loggingOn ? 1 : 0;
     if (fmuType != fmi2CoSimulation) {
         emitf(in, fmi2Error, "fmi2Instantiate: this FMU supports co-simulation only");
-        free(in->name); free(in); return NULL;
+        return discard(in);
     }
     in->resources = fmuResourceLocation ? uri_to_path(fmuResourceLocation) : NULL;
     if (!in->resources) {
         emitf(in, fmi2Error, "fmi2Instantiate: fmuResourceLocation %s is not a file URI",
               fmuResourceLocation ? fmuResourceLocation : "(null)");
-        free(in->name); free(in); return NULL;
+        return discard(in);
     }
     /* built against one Python's headers: another one in the host would crash on the first
      * object touched, so refuse it with a message instead */
@@ -356,19 +364,19 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (Py_IsInitialized() && strncmp(Py_GetVersion(), built_for, strlen(built_for)) != 0) {
         emitf(in, fmi2Error, "fmi2Instantiate: this FMU was built for Python %s and the host runs Python %.20s; "
               "rebuild it with fmu-gearbox build under the host's Python", PY_VERSION, Py_GetVersion());
-        free(in->resources); free(in->name); free(in); return NULL;
+        return discard(in);
     }
     if (!Py_IsInitialized()) start_python(in->resources);
     if (!Py_IsInitialized()) {
         emitf(in, fmi2Error, "fmi2Instantiate: could not start Python (set PYTHONHOME to a Python %s installation)",
               PY_VERSION);
-        free(in->resources); free(in->name); free(in); return NULL;
+        return discard(in);
     }
     PyGILState_STATE gil = PyGILState_Ensure();
     int rc = create_slave(in, visible);
     if (rc) release_slave(in);
     PyGILState_Release(gil);
-    if (rc) { free(in->resources); free(in->name); free(in); return NULL; }
+    if (rc) return discard(in);
     in->mode = MODE_INSTANTIATED;
     return in;
 }
@@ -381,9 +389,7 @@ void fmi2FreeInstance(fmi2Component c) {
         release_slave(in);
         PyGILState_Release(gil);
     }
-    free(in->resources);
-    free(in->name);
-    free(in);
+    discard(in);
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
@@ -439,21 +445,25 @@ static fmi2Status bad_reference(Instance *in, const char *fn, fmi2ValueReference
     return fmi2Error;
 }
 
+/* Before a getter reads an output: refresh the outputs once if anything changed them. */
+static int refresh_for_read(Instance *in, const unsigned char *kind, size_t n, const fmi2ValueReference vr[], size_t nvr) {
+    if (!in->stale) return 0;
+    for (size_t i = 0; i < nvr; i++) {
+        if (vr[i] < n && kind[vr[i]] == KIND_OUTPUT) {
+            PyGILState_STATE gil = PyGILState_Ensure();
+            int rc = refresh(in);
+            PyGILState_Release(gil);
+            return rc;
+        }
+    }
+    return 0;
+}
+
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
     Instance *in = (Instance *)c;
     if (in == NULL || in->slave == NULL) return fmi2Error;
+    if (refresh_for_read(in, in->real_kind, in->n_real, vr, nvr)) return fmi2Error;
     const double *R = (const double *)in->reals.buf;
-    if (in->stale) {
-        for (size_t i = 0; i < nvr; i++) {
-            if (vr[i] < in->n_real && in->real_kind[vr[i]] == KIND_OUTPUT) {
-                PyGILState_STATE gil = PyGILState_Ensure();
-                int rc = refresh(in);
-                PyGILState_Release(gil);
-                if (rc) return fmi2Error;
-                break;
-            }
-        }
-    }
     for (size_t i = 0; i < nvr; i++) {
         if (vr[i] >= in->n_real || in->real_kind[vr[i]] == KIND_NONE)
             return bad_reference(in, "fmi2GetReal", vr[i], "is not a Real variable of this FMU");
@@ -478,17 +488,7 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 /* Integer and Boolean values: both C ints in arrays of their own. */
 static fmi2Status get_ints(Instance *in, const char *fn, const char *type, const Py_buffer *buf, const unsigned char *kind,
                            size_t n, const fmi2ValueReference vr[], size_t nvr, int value[]) {
-    if (in->stale) {
-        for (size_t i = 0; i < nvr; i++) {
-            if (vr[i] < n && kind[vr[i]] == KIND_OUTPUT) {
-                PyGILState_STATE gil = PyGILState_Ensure();
-                int rc = refresh(in);
-                PyGILState_Release(gil);
-                if (rc) return fmi2Error;
-                break;
-            }
-        }
-    }
+    if (refresh_for_read(in, kind, n, vr, nvr)) return fmi2Error;
     const int *I = (const int *)buf->buf;
     for (size_t i = 0; i < nvr; i++) {
         if (vr[i] >= n || kind[vr[i]] == KIND_NONE) {
@@ -662,19 +662,24 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 }
 
 /* -- state ------------------------------------------------------------------------------------- */
+/* Put ``state`` (a new reference, taken over) into *FMUstate, allocating it if the host gave none. */
+static fmi2Status store_state(fmi2FMUstate *FMUstate, PyObject *state) {
+    SavedState *saved = (SavedState *)*FMUstate;
+    if (saved == NULL) {
+        saved = calloc(1, sizeof *saved);
+        if (!saved) { Py_DECREF(state); return fmi2Error; }
+        *FMUstate = saved;
+    }
+    Py_XSETREF(saved->state, state);
+    return fmi2OK;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     ENTER(c, "fmi2GetFMUstate");
     PyObject *state = NULL;
     fmi2Status s = call(in, "fmi2GetFMUstate", "_get_fmu_state", NULL, &state);
     if (s != fmi2OK) LEAVE(s);
-    SavedState *saved = (SavedState *)*FMUstate;
-    if (saved == NULL) {
-        saved = calloc(1, sizeof *saved);
-        if (!saved) { Py_DECREF(state); LEAVE(fmi2Error); }
-        *FMUstate = saved;
-    }
-    Py_XSETREF(saved->state, state);
-    LEAVE(fmi2OK);
+    LEAVE(store_state(FMUstate, state));
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
@@ -750,12 +755,5 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
                         : python_failure(in, "fmi2DeSerializeFMUstate");
     Py_XDECREF(args);
     if (s != fmi2OK) LEAVE(s);
-    SavedState *saved = (SavedState *)*FMUstate;
-    if (saved == NULL) {
-        saved = calloc(1, sizeof *saved);
-        if (!saved) { Py_DECREF(state); LEAVE(fmi2Error); }
-        *FMUstate = saved;
-    }
-    Py_XSETREF(saved->state, state);
-    LEAVE(fmi2OK);
+    LEAVE(store_state(FMUstate, state));
 }
