@@ -121,6 +121,16 @@ class _Link:
     previous: float | None = None       # the source value at the previous transfer
 
 
+def _buffers(vrs: list[int], ctype) -> tuple:
+    """(value-reference array, value array, numpy view of the value array) for one FMI call on
+    ``vrs``, built once and reused (fmpy's getters and setters build two ctypes arrays a call)."""
+    import numpy as np
+    from fmpy.fmi2 import fmi2ValueReference
+
+    values = (ctype * len(vrs))()
+    return (fmi2ValueReference * len(vrs))(*vrs), values, np.ctypeslib.as_array(values)
+
+
 class _Instance:
     """One FMU instance: fmpy FMU2Slave, value references, captured log, last inputs set."""
 
@@ -138,7 +148,7 @@ class _Instance:
         self.names_of: dict[str, list[str]] = {t: [] for t in ssp.SSP_TYPES}
         self.values: dict[str, object] = {}         # linked outputs, inputs set, Integer/Boolean/String reads
         self.linked: list[str] = []                  # outputs that are a connection's source
-        self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array)
+        self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array, view)
         self._some_arrays: dict[tuple, tuple] = {}  # output names -> (vr array, value array, view, positions)
         self._get_arrays = None                     # type -> (n, vr array, value array, numpy view, convert)
         self.real_position: dict[str, int] = {}      # Real read set: name -> index in the read buffer
@@ -225,10 +235,9 @@ class _Instance:
             key = tuple(n for n, _ in reals)
             cached = self._set_arrays.get(key)
             if cached is None:
-                from fmpy.fmi2 import fmi2Real, fmi2ValueReference
-                vrs = [self.variables[n].valueReference for n in key]
-                cached = self._set_arrays[key] = ((fmi2ValueReference * len(vrs))(*vrs), (fmi2Real * len(vrs))())
-            vr_arr, val_arr = cached
+                from fmpy.fmi2 import fmi2Real
+                cached = self._set_arrays[key] = _buffers([self.variables[n].valueReference for n in key], fmi2Real)
+            vr_arr, val_arr, _view = cached
             val_arr[:] = [float(v) for _, v in reals]
             self.raw_call("fmi2SetReal", vr_arr, len(reals), val_arr)
             self.last_inputs.update(reals)
@@ -262,14 +271,11 @@ class _Instance:
         cached = self._some_arrays.get(names)
         if cached is None:
             import numpy as np
-            from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+            from fmpy.fmi2 import fmi2Real
 
-            val_arr = (fmi2Real * len(names))()
-            vrs = [self.variables[n].valueReference for n in names]
-            order = self.names_of["Real"]
-            positions = np.array([order.index(n) for n in names], dtype=np.intp)
-            cached = self._some_arrays[names] = ((fmi2ValueReference * len(names))(*vrs), val_arr,
-                                                 np.ctypeslib.as_array(val_arr), positions)
+            positions = np.array([self.real_position[n] for n in names], dtype=np.intp)
+            cached = self._some_arrays[names] = _buffers([self.variables[n].valueReference for n in names],
+                                                         fmi2Real) + (positions,)
         vr_arr, val_arr, view, positions = cached
         self.raw_call("fmi2GetReal", vr_arr, len(names), val_arr)
         self._get_arrays["Real"][3][positions] = view
@@ -290,7 +296,7 @@ class _Instance:
 
     def _read_arrays(self) -> dict:
         import numpy as np
-        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2ValueReference
+        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real
 
         order = self.names_of["Real"]
         self.real_position = {name: i for i, name in enumerate(order)}
@@ -307,8 +313,7 @@ class _Instance:
             if ctype is None:
                 arrays[typ] = (len(vrs), None, None, None, None)
                 continue
-            val_arr = (ctype * len(vrs))()
-            arrays[typ] = (len(vrs), (fmi2ValueReference * len(vrs))(*vrs), val_arr, np.ctypeslib.as_array(val_arr), convert)
+            arrays[typ] = (len(vrs),) + _buffers(vrs, ctype) + (convert,)
         return arrays
 
     def real_value(self, name: str):
@@ -506,11 +511,8 @@ class Master:
         """The latest value of a connected or requested output, or of an input the master set."""
         try:
             inst = self.instances[instance]
-            if variable in inst.names_of["Real"]:
-                try:
-                    return inst.real_value(variable)
-                except KeyError:
-                    pass        # not read yet: what the master set, if it did
+            if variable in inst.real_position:     # read from the FMU (known once read)
+                return inst.real_value(variable)
             return inst.values[variable]
         except KeyError:
             raise ParameterError(f"{instance}.{variable}: not read by the master; name it in an "

@@ -208,7 +208,6 @@ class GearboxSlave(SafeSlave):
         for name, base in (("gravity", L.U_GRAVITY), ("angular_velocity", L.U_OMEGA),
                            ("angular_acceleration", L.U_OMEGA_DOT), ("linear_acceleration", L.U_ACCEL)):
             pairs += [(f"{name}_{c}", base + i) for i, c in enumerate("xyz")]
-        self._u_pairs, self._angle_ports = pairs, angle_ports
         self._u_vrs = np.array([self.vr[name] for name, _ in pairs + angle_ports], dtype=np.int64)
         self._u_index = np.array([i for _, i in pairs], dtype=np.int64)
         self._angle_index = np.array([i for _, i in angle_ports], dtype=np.int64)

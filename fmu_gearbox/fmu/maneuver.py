@@ -124,6 +124,8 @@ class ManeuverSlave(SafeSlave):
         if kind not in CLASSES:
             mv.make_maneuver(kind)          # raises: unknown kind, with the expected ones
         self.maneuver = mv.make_maneuver(kind, **self._parameters(kind))
+        self._write_outputs = self.output_writer([f"{name}_{c}" for name, _u, _d in SIGNALS for c in "xyz"]
+                                                 + ["roll", "pitch", "yaw"])
         if not hasattr(self, "time"):
             self.time = 0.0
         self.publish()
@@ -133,9 +135,6 @@ class ManeuverSlave(SafeSlave):
         self.time = t + h
 
     def publish(self) -> None:
-        if getattr(self, "_write_outputs", None) is None:
-            self._write_outputs = self.output_writer([f"{name}_{c}" for name, _u, _d in SIGNALS for c in "xyz"]
-                                                     + ["roll", "pitch", "yaw"])
         bm = mv.base_motion(self.maneuver, self.time)
         values = [float(x) for name, _u, _d in SIGNALS for x in getattr(bm, name)]
         self._write_outputs(values + list(_euler_zyx(mv.attitude(self.maneuver, self.time))))

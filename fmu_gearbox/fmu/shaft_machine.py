@@ -124,7 +124,10 @@ class ShaftMachineSlave(SafeSlave):
             raise ParameterError(renamed) from None
         self.model = self.model_class(record)
         self.causality = causality
-        self._write_outputs = None   # publish's writer, made on first use
+        # what publish writes: the port's angle and speed, the other outputs, the port torque
+        self._keys = list(_PORT_OUTPUTS) + [key for key, _ in self._outputs]
+        self._write_outputs = self.output_writer(list(_PORT_OUTPUTS.values()) + [name for _, name in self._outputs]
+                                                 + [f"{PORT}.torque"])
         if causality == "torque":
             self._port_inputs = [("shaft_torque_Nm", f"{PORT}.torque_in")]
         else:
@@ -147,10 +150,6 @@ class ShaftMachineSlave(SafeSlave):
 
     def publish(self) -> None:
         out = self.model.outputs()
-        if self._write_outputs is None:
-            keys = list(_PORT_OUTPUTS) + [key for key, _ in self._outputs]
-            names = list(_PORT_OUTPUTS.values()) + [name for _, name in self._outputs] + [f"{PORT}.torque"]
-            self._write_outputs, self._keys = self.output_writer(names), keys
         # the port torque: the applied torque echoed (torque causality) or the coupling's torque
         # on the connected body (speed causality)
         torque = self.model.inputs["shaft_torque_Nm"] if self.causality == "torque" else out["shaft_torque_Nm"]

@@ -237,7 +237,7 @@ class McapLogger:
         import operator
 
         try:
-            parts = []
+            plans = []
             for g in self.groups:
                 col = g["cols"].start
                 inst = master.instances[g["name"]]
@@ -248,20 +248,16 @@ class McapLogger:
                 rest = [(col + k, n) for k, n in enumerate(names) if n not in pos]
                 if not isinstance(inst.values, dict) or not names:
                     raise AttributeError
-                parts.append((inst, np.array([c for c, _ in from_view], dtype=np.intp),
-                              np.array([p for _, p in from_view], dtype=np.intp),
-                              np.array([c for c, _ in rest], dtype=np.intp),
-                              operator.itemgetter(*[n for _, n in rest]) if rest else None, len(rest) == 1))
-
-            # a group whose Real outputs are its instance's whole read set, in order (select
-            # arranges that for this master): one slice copy instead of a gather
-            plans = []
-            for inst, cols, positions, rest_cols, getter, single in parts:
+                cols = np.array([c for c, _ in from_view], dtype=np.intp)
+                positions = np.array([p for _, p in from_view], dtype=np.intp)
                 k = len(cols)
-                whole = (k > 0 and k == len(inst.real_view()[0]) and np.array_equal(positions, np.arange(k))
-                         and np.array_equal(cols, np.arange(cols[0], cols[0] + k)))
-                plans.append((inst, slice(cols[0], cols[0] + k) if whole else cols, None if whole else positions,
-                              rest_cols, getter, single))
+                # the group's Real outputs are its instance's whole read set, in order (select
+                # arranges that for this master): one slice copy instead of a gather
+                if k and k == len(real_names) and np.array_equal(positions, np.arange(k)) \
+                        and np.array_equal(cols, np.arange(cols[0], cols[0] + k)):
+                    cols, positions = slice(cols[0], cols[0] + k), None
+                plans.append((inst, cols, positions, np.array([c for c, _ in rest], dtype=np.intp),
+                              operator.itemgetter(*[n for _, n in rest]) if rest else None, len(rest) == 1))
 
             def fill(row):
                 for inst, cols, positions, rest_cols, getter, single in plans:
@@ -315,7 +311,6 @@ class McapLogger:
 
         w = self._writer
         self._tf_plan = []
-        self._tf_cache = None
         for g in self.groups:
             package = f"{PACKAGE}.{identifier(g['name'])}"
             sid = w.register_schema(f"{package}.Batch", "protobuf", file_descriptor_set(package, g["fields"]))
@@ -334,6 +329,7 @@ class McapLogger:
             if self._tf_plan and self.frames else None
         self._scene_channel = w.register_channel("/scene", "protobuf", self._foxglove_schema(SceneUpdate)) \
             if self._tf_plan and self.frames else None
+        self._tf_frame_list = self._tf_frames()
 
     def _foxglove_schema(self, cls) -> int:
         s = cls.get_schema()
@@ -355,10 +351,10 @@ class McapLogger:
     def _frame_transforms(self, t_ns: np.ndarray, rows: np.ndarray) -> list[bytes]:
         """One FrameTransforms message per row: each member and planet turned about z by its
         angle (rows: the block's picked samples).  The frames' names and offsets are built
-        once (_tf_frames) and the rotations of all rows at once."""
+        once (_tf_frames, at registration) and the rotations of all rows at once."""
         from foxglove.messages import FrameTransform, FrameTransforms, Quaternion, Timestamp
 
-        frames, cols = self._tf_frames()
+        frames, cols = self._tf_frame_list
         half = 0.5 * np.where(cols >= 0, rows[:, np.maximum(cols, 0)], 0.0)
         sin, cos = np.sin(half).tolist(), np.cos(half).tolist()
         out = []
@@ -373,20 +369,18 @@ class McapLogger:
 
     def _tf_frames(self):
         """(parent, child, translation) of every frame of /tf and the row column of its angle
-        (-1: none), from _tf_plan; built once."""
-        if getattr(self, "_tf_cache", None) is None:
-            from foxglove.messages import Vector3
+        (-1: none), from _tf_plan."""
+        from foxglove.messages import Vector3
 
-            frames, cols = [], []
-            for plan in self._tf_plan:
-                for member, col in plan["members"]:
-                    frames.append(("world", f"{plan['name']}/{member}", Vector3(x=0.0, y=0.0, z=0.0)))
-                    cols.append(-1 if col is None else col)
-                for frame, x, y, col in plan["planets"]:
-                    frames.append((f"{plan['name']}/carrier", frame, Vector3(x=x, y=y, z=0.0)))
-                    cols.append(-1 if col is None else col)
-            self._tf_cache = (frames, np.array(cols, dtype=np.intp))
-        return self._tf_cache
+        frames, cols = [], []
+        for plan in self._tf_plan:
+            for member, col in plan["members"]:
+                frames.append(("world", f"{plan['name']}/{member}", Vector3(x=0.0, y=0.0, z=0.0)))
+                cols.append(-1 if col is None else col)
+            for frame, x, y, col in plan["planets"]:
+                frames.append((f"{plan['name']}/carrier", frame, Vector3(x=x, y=y, z=0.0)))
+                cols.append(-1 if col is None else col)
+        return frames, np.array(cols, dtype=np.intp)
 
     def _write_scene(self) -> None:
         if self._scene_channel is None:

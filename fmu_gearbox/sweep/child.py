@@ -29,6 +29,7 @@ process.
 from __future__ import annotations
 
 import atexit
+import functools
 import json
 import os
 import shutil
@@ -162,9 +163,11 @@ def _result_of(job: dict) -> dict:
                 "user_error": isinstance(exc, ParameterError)}
 
 
+@functools.lru_cache(maxsize=None)
 def own_wrapper_only(system: str) -> bool:
     """Every FMU of the system carries the project's own FMI wrapper (fmu/native), so one
-    process may run many of its runs; False if any is pythonfmu's or cannot be read."""
+    process may run many of its runs; False if any is pythonfmu's or cannot be read.  Looked up
+    once per system and process: a sweep builds its FMUs before the first run."""
     import zipfile
 
     from ..cosim import ssp
@@ -234,19 +237,20 @@ class RunProcess:
         job_path.write_text(json.dumps(job, default=str))
         stderr_at = self.stderr.seek(0, os.SEEK_END)
         timeout = job.get("timeout_s")
+        timed_out, answered = False, False
         try:
             self.proc.stdin.write(f"{job_path}\t{result_path}\n")
             self.proc.stdin.flush()
             ready, _, _ = select.select([self.done], [], [], timeout)
-            signalled = bool(ready) and os.read(self.done, 1) == b"\n"
-        except (BrokenPipeError, OSError):
-            signalled = False
-            ready = [True]
-        if not ready:
+            timed_out = not ready
+            answered = bool(ready) and os.read(self.done, 1) == b"\n"
+        except OSError:      # a broken pipe: the process is gone
+            pass
+        if timed_out:
             self.close(kill=True)
             raise RunFailure("timeout", f"no result after {timeout} s; the run's process was killed",
                              retryable=False)
-        if not signalled:    # the process died before it answered
+        if not answered:     # the process died before it answered
             code = self.proc.wait()
             self.stderr.seek(stderr_at)
             tail = self.stderr.read().decode(errors="replace")[-STDERR_TAIL:].strip()

@@ -68,7 +68,7 @@ class _FakeInstance:
         self.log, self.pending_log = collections.deque(maxlen=10), []
         self.last_inputs, self.values, self.wanted = {}, {}, set()
         self.slave, self.initialized, self.fatal, self.may_roll_back = None, False, False, False
-        self.names_of = {"Real": []}     # the real master serves these from its read buffer
+        self.real_position = {}          # the real master serves these from its read buffer
 
     def want(self, name, linked=False):
         self.wanted.add(name)
