@@ -41,24 +41,33 @@ class _Mirror(TimeSeriesObserver):
         return list(self.logger.variables)
 
 
-def test_logged_helicopter_loop_equals_the_masters_values(heli_dir, tmp_path):
-    master = Master(read_ssd(heli_dir), heli_dir, STEP_NS)
-    logger = McapLogger(tmp_path / "heli.mcap", run_info={"scenario": "helicopter_loop"})
+def _logged_run(system, step_ns, stop_ns, path, run_info):
+    """Run ``system`` with the logger and a mirror of what it records (master.get); check that
+    every logged signal equals the mirror bit for bit; return (master, values, column of
+    (instance, variable))."""
+    master = Master(read_ssd(system), system, step_ns)
+    logger = McapLogger(path, run_info=run_info)
     master.add_observer(logger)
     mirror = _Mirror(logger)
     master.add_observer(mirror)
-    master.run(60_000_000)
+    master.run(stop_ns)
     values = np.array(mirror.values)
     col = {v: j for j, v in enumerate(mirror.variables)}
-    with RunLog(tmp_path / "heli.mcap") as log:
+    with RunLog(path) as log:
         for inst in log.instances():
             t, cols = log.read_instance(inst)
             assert t.tolist() == mirror.times_ns
             for v, arr in cols.items():
                 assert np.array_equal(arr.astype(float), values[:, col[(inst, v)]]), (inst, v)
+    return master, values, col, mirror.times_ns
+
+
+def test_logged_helicopter_loop_equals_the_masters_values(heli_dir, tmp_path):
+    _master, values, col, times_ns = _logged_run(heli_dir, STEP_NS, 60_000_000, tmp_path / "heli.mcap",
+                                                 {"scenario": "helicopter_loop"})
     s = summarize_file(tmp_path / "heli.mcap")
     # independent computation from the master's values (physics.md section 7)
-    t = np.array(mirror.times_ns) / 1e9
+    t = np.array(times_ns) / 1e9
     keep = t >= 20 / 1716.1904761904761 - 1e-12
     g = lambda v: values[keep, col[("gearbox", v)]]  # noqa: E731
     clock = 34 * (g("sun.angle") - g("carrier.angle")) / (2 * math.pi)
@@ -92,22 +101,11 @@ def test_logged_feedthrough_outputs_are_the_values_handed_on(lab, tmp_path):
     # eecs_double_row: the ShaftJunction's torque is the sum of its inputs (direct feedthrough),
     # re-read after the inputs are set within a communication point; the log must hold that
     # value, the one the master handed on, not the one read before the inputs changed
-    system = lab / "systems" / "eecs_double_row"
-    master = Master(read_ssd(system), system, 25_000)
-    logger = McapLogger(tmp_path / "eecs.mcap", run_info={})
-    master.add_observer(logger)
-    mirror = _Mirror(logger)
-    master.add_observer(mirror)
-    master.run(2_000_000)
-    values = np.array(mirror.values)
-    col = {v: j for j, v in enumerate(mirror.variables)}
+    master, _values, _col, _times = _logged_run(lab / "systems" / "eecs_double_row", 25_000, 2_000_000,
+                                                tmp_path / "eecs.mcap", {})
     junctions = [name for name, inst in master.instances.items() if "torque_in[1]" in inst.variables]
     assert junctions
     with RunLog(tmp_path / "eecs.mcap") as log:
-        for inst in log.instances():
-            t, cols = log.read_instance(inst)
-            for v, arr in cols.items():
-                assert np.array_equal(arr.astype(float), values[:, col[(inst, v)]]), (inst, v)
         for name in junctions:
             _t, cols = log.read_instance(name)
             given = [cols[f"torque_in[{i}]"] for i in (1, 2, 3) if f"torque_in[{i}]" in cols]   # connected ones
