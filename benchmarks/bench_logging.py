@@ -4,13 +4,16 @@
    steps, the compiled Jacobi master in blocks) without a logger, with the McapLogger at its
    defaults (1 kHz interval channels and /tf, zstd level 1, its writer thread, 1 s flush timer),
    with the same logger unthreaded, and with only the master reading what the logger selects.
-   Each run in a fresh process, the modes interleaved, best of REPEATS; the time is master.run()
-   alone.  What every process pays once -- importing the logging libraries and the physics the
+   Each run in a fresh process, the modes interleaved, best of REPEATS (and the median); the
+   time is master.run() alone.  The same pair (no logger, default logger) at 10 s simulated
+   separates what a run pays once (the file's head and tail, the set-up) from what each step
+   costs.  What every process pays once -- importing the logging libraries and the physics the
    logger reads the gear set with, the package versions -- is measured apart (``import_s``).
    The overhead is the ratio of two runs of this one benchmark invocation.
 2. What a step costs the logger (profiled inside the "on" runs): the master thread's time in
    on_start / on_block / on_stop per macro step, and the writer thread's CPU time per step
-   (reducing into intervals, encoding, compressing, writing) -- the part the thread overlaps.
+   (planning, taking the columns out, reducing into intervals, encoding, compressing, writing)
+   -- the part the thread overlaps.
 3. Writer throughput: the same logger driven by a minimal fake master in blocks (150 Real
    signals, 50 000 steps): logged values per second through reduce/encode/compress/write.
 4. `review summary` of a 10 s run log of the peng2022-loop gearbox's real variable set (synthetic
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import json
 import math
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -32,7 +36,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-REPEATS = 3
+REPEATS = 5
 SIMULATED_NS = 2_000_000_000
 RUN = r"""
 import json, sys, threading, time
@@ -56,10 +60,10 @@ if mode in ("on", "unthreaded"):
         def timed(*a, _f=f, **k):
             t0 = time.perf_counter(); r = _f(*a, **k); prof["main_s"] += time.perf_counter() - t0; return r
         setattr(lg, name, timed)
-    drain = lg._drain_pending
-    def drain_timed():
-        c0 = time.thread_time(); drain(); prof["writer_cpu_s"] += time.thread_time() - c0
-    lg._drain_pending = drain_timed
+    handle = lg._handle
+    def handle_timed(item):
+        c0 = time.thread_time(); handle(item); prof["writer_cpu_s"] += time.thread_time() - c0
+    lg._handle = handle_timed
     m.add_observer(lg)
 if mode == "reads":   # the master reads what the logger selects, nothing is written
     class Reads:
@@ -78,21 +82,39 @@ import os; sys.stdout.flush(); os._exit(0)
 """
 
 
-def overhead(tmp: Path) -> dict:
+def _runs(tmp: Path, modes, simulated_ns: int) -> dict:
     heli = ROOT / "systems" / "helicopter_loop"
-    modes = ("off", "reads", "on", "unthreaded")
     runs = {m: [] for m in modes}
-    for _ in range(REPEATS):
+    for k in range(REPEATS):
         for mode in modes:
-            out = subprocess.run([sys.executable, "-c", RUN, mode, str(heli), str(tmp / f"{mode}.mcap"),
-                                  str(SIMULATED_NS)], cwd=ROOT, capture_output=True, text=True, check=True)
+            # a new file each time, as a run writes it (not the truncation of the last one)
+            out = subprocess.run([sys.executable, "-c", RUN, mode, str(heli), str(tmp / f"{mode}-{simulated_ns}-{k}.mcap"),
+                                  str(simulated_ns)], cwd=ROOT, capture_output=True, text=True, check=True)
             runs[mode].append(json.loads(out.stdout.strip().splitlines()[-1]))
+    return runs
+
+
+def overhead(tmp: Path) -> dict:
+    modes = ("off", "reads", "on", "unthreaded")
+    runs = _runs(tmp, modes, SIMULATED_NS)
+    long_runs = _runs(tmp, ("off", "on"), 5 * SIMULATED_NS)
     best = {m: min(runs[m], key=lambda r: r["run_s"]) for m in modes}
     off, on = best["off"]["run_s"], best["on"]["run_s"]
+    median = {m: statistics.median(r["run_s"] for r in runs[m]) for m in modes}
+    long_off = min(r["run_s"] for r in long_runs["off"])
+    long_on = min(r["run_s"] for r in long_runs["on"])
+    # per step and once per run, from the two run lengths (the extra time is a + b n)
+    n_short, n_long = best["on"]["steps"], long_runs["on"][0]["steps"]
+    per_step = ((long_on - long_off) - (on - off)) / (n_long - n_short)
+    once = (on - off) - per_step * n_short
     steps = best["on"]["steps"]
-    size = (tmp / "on.mcap").stat().st_size
+    size = (tmp / f"on-{SIMULATED_NS}-0.mcap").stat().st_size
     return {"simulated_s": SIMULATED_NS / 1e9, "steps": steps, "off_s": off, "on_s": on,
-            "overhead": on / off - 1.0,
+            "overhead": on / off - 1.0, "overhead_median": median["on"] / median["off"] - 1.0,
+            "long_simulated_s": 5 * SIMULATED_NS / 1e9, "long_off_s": long_off, "long_on_s": long_on,
+            "long_overhead": long_on / long_off - 1.0,
+            "logger_us_per_step": 1e6 * per_step, "logger_ms_once_per_run": 1e3 * once,
+            "long_all_runs_s": {m: [r["run_s"] for r in long_runs[m]] for m in ("off", "on")},
             "unthreaded_s": best["unthreaded"]["run_s"], "overhead_unthreaded": best["unthreaded"]["run_s"] / off - 1.0,
             "reads_only_s": best["reads"]["run_s"], "overhead_of_fmu_reads": best["reads"]["run_s"] / off - 1.0,
             "cpu_off_s": best["off"]["cpu_s"], "cpu_on_s": best["on"]["cpu_s"],
@@ -201,8 +223,12 @@ def main() -> dict:
     print(f"once per process (not timed in the runs): imports and versions {o['import_s']:.3f} s")
     print(f"helicopter_loop {o['simulated_s']:g} s, {o['steps']} steps: {o['off_s']:.3f} s without a logger "
           f"({o['run_us_per_step_without_logger']:.1f} us/step) -> {o['on_s']:.3f} s with it: "
-          f"overhead {100 * o['overhead']:.1f} % (unthreaded {100 * o['overhead_unthreaded']:.1f} %, "
+          f"overhead {100 * o['overhead']:.1f} % (median of the runs {100 * o['overhead_median']:.1f} %; "
+          f"unthreaded {100 * o['overhead_unthreaded']:.1f} %, "
           f"the master's extra reads alone {100 * o['overhead_of_fmu_reads']:.1f} %)")
+    print(f"helicopter_loop {o['long_simulated_s']:g} s: {o['long_off_s']:.3f} s -> {o['long_on_s']:.3f} s: "
+          f"overhead {100 * o['long_overhead']:.1f} %; the logger costs {o['logger_us_per_step']:.2f} us per step "
+          f"and {o['logger_ms_once_per_run']:.1f} ms once per run")
     print(f"  per step: {o['logger_main_thread_us_per_step']:.2f} us in the master's thread, "
           f"{o['logger_writer_thread_cpu_us_per_step']:.2f} us CPU in the writer thread "
           f"(unthreaded: {o['unthreaded_logger_us_per_step']:.2f} us); CPU {o['cpu_off_s']:.3f} -> {o['cpu_on_s']:.3f} s; "

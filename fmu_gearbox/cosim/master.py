@@ -92,7 +92,12 @@ class Observer(Protocol):
     # Optional: ``on_block(master, times_ns, rows)`` -- many macro steps at once (the compiled
     # step runs in blocks when every observer has it and every value it reads is recorded):
     # ``rows[k]`` holds the values after the step ending at ``times_ns[k]``; the columns of its
-    # variables: ``master.record_columns(variables)``.
+    # variables: ``master.record_columns(variables)``.  ``rows`` is the master's and valid during
+    # the call only -- unless the observer lent it: optional ``record_buffer(steps, width)``
+    # returns a C-contiguous float64 array of at least that shape (or None) that the next block
+    # is recorded into, so an observer that keeps the rows (the MCAP logger hands them to its
+    # writer thread) needs no copy.  The first observer that lends one is asked; the others see
+    # the same rows.
 
 
 class Manipulator(Protocol):
@@ -1038,11 +1043,7 @@ class Master:
             if nxt is not None:
                 horizon = min(horizon, -(-nxt // self.step_ns))
         n = max(1, min(horizon - self.step_count, BLOCK_STEPS))
-        if self.observers and getattr(self, "_record", None) is None:
-            import numpy as np
-
-            self._record = np.empty((BLOCK_STEPS, self.fast.width))
-        rows = self._record if self.observers else None
+        rows = self._record_rows() if self.observers else None
         start = self.step_count
         done = self._compiled_steps(n, rows)
         self._dispatch_logs()
@@ -1056,6 +1057,25 @@ class Master:
             self._compiled_failure()
             self._dispatch_logs()
             self._observe_step()      # the macro step the Python path finished
+
+    def _record_rows(self):
+        """Where the next block is recorded: a buffer an observer lends (``record_buffer``, see
+        Observer), else the master's own."""
+        import numpy as np
+
+        width = self.fast.width
+        for obs in self.observers:
+            lend = getattr(obs, "record_buffer", None)
+            buf = lend(BLOCK_STEPS, width) if lend is not None else None
+            if buf is not None:
+                if (not isinstance(buf, np.ndarray) or buf.dtype != np.float64 or not buf.flags.c_contiguous
+                        or buf.ndim != 2 or buf.shape[0] < BLOCK_STEPS or buf.shape[1] != width):
+                    raise TypeError(f"{type(obs).__name__}.record_buffer: must return a C-contiguous float64 "
+                                    f"array of shape ({BLOCK_STEPS}, {width}) or more rows")
+                return buf
+        if getattr(self, "_record", None) is None:
+            self._record = np.empty((BLOCK_STEPS, width))
+        return self._record
 
     def close(self) -> None:
         """Terminate and free every instance (idempotent)."""

@@ -16,7 +16,7 @@ from pathlib import Path
 from ..errors import ModelError
 
 PACKAGE = Path(__file__).resolve().parent.parent
-SOURCES = (PACKAGE / "csrc" / "model", PACKAGE / "csrc" / "cosim")
+SOURCES = (PACKAGE / "csrc" / "model", PACKAGE / "csrc" / "cosim", PACKAGE / "csrc" / "runlog")
 ERRLEN = 4096          # GM_ERRLEN in gm_api.h
 _LIB: ctypes.CDLL | None = None
 

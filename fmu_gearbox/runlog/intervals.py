@@ -157,34 +157,36 @@ class IntervalReducer:
 
     def _append(self, t_ns: np.ndarray, rows: np.ndarray, take) -> None:
         n = len(t_ns)
+        # consecutive pieces, each an array in input_columns order or (array, its columns)
+        pieces = list(rows) if isinstance(rows, list) else [rows if take is None else (rows, take)]
         if self._count == 0:
             # the start extended backwards by the filter's half length (sample 0 repeated)
             pad = self.delay
             self._room(pad + n)
-            head = rows[0] if isinstance(rows, (list, tuple)) else rows
-            first = head[:1] if take is None else head[:1, take]
-            self._buf[:pad] = first
+            head = pieces[0]
+            self._buf[:pad] = head[0][:1, head[1]] if isinstance(head, tuple) else head[:1]
             self._t[:pad] = t_ns[0]
             self._len, self._g0 = pad, -pad
         self._room(n)
         dest = self._buf[self._len:self._len + n]
-        if take is not None:
-            np.take(rows, take, axis=1, out=dest)
-        elif isinstance(rows, (list, tuple)):          # consecutive pieces, copied in place
-            k = 0
-            for piece in rows:
+        k = 0
+        for piece in pieces:                 # gathered / copied straight into the buffer
+            if isinstance(piece, tuple):
+                src, cols = piece
+                gather(src, cols, dest[k:k + len(src)])
+                k += len(src)
+            else:
                 dest[k:k + len(piece)] = piece
                 k += len(piece)
-        else:
-            dest[:] = rows
         self._t[self._len:self._len + n] = t_ns
         self._len += n
         self._count += n
 
     def push(self, t_ns: np.ndarray, rows: np.ndarray, take=None) -> tuple[np.ndarray, np.ndarray]:
         """``rows``: consecutive steps, columns in ``input_columns`` order (an array, or a list of
-        arrays of consecutive steps) -- or, with ``take`` (an index array), the columns
-        ``rows[:, take]`` (gathered straight into the buffer)."""
+        pieces of consecutive steps, each such an array or a pair (array, index array) whose
+        columns ``array[:, index]`` are wanted) -- or, with ``take`` (an index array), the columns
+        ``rows[:, take]``.  Gathered pieces go straight into the reducer's buffer (one copy)."""
         if len(t_ns) == 0:
             return self._none()
         self._append(np.asarray(t_ns, dtype=np.int64), rows, take)
@@ -240,16 +242,17 @@ class IntervalReducer:
         return np.concatenate(parts_t), np.concatenate(parts_v)
 
     def _regular(self, e0: int, m: int) -> tuple[np.ndarray, np.ndarray]:
-        """m full intervals ending at e0, e0 + D, ...: strided windows, no copies."""
+        """m full intervals ending at e0, e0 + D, ...: the statistics over the (m, D) row blocks
+        of the buffer (views), the filter by the compiled kernel (_fir)."""
         d, buf, sl = self.d, self._buf, self.slices
         p0 = e0 - self._g0
         out = np.empty((m, self.width))
         ends = slice(p0, p0 + (m - 1) * d + 1, d)
         out[:, sl["last"]] = buf[ends, sl["last"]]
-        win = np.lib.stride_tricks.sliding_window_view(buf[p0 - d + 1:p0 + (m - 1) * d + 1], d, axis=0)[::d]
+        win = buf[p0 - d + 1:p0 + (m - 1) * d + 1].reshape(m, d, self.width)     # interval k: win[k]
         for r in ("mean", "min", "max", "extreme"):
             if sl[r].stop > sl[r].start:
-                out[:, sl[r]] = _reduce(r, win[:, sl[r], :])
+                out[:, sl[r]] = _reduce(r, win[:, :, sl[r]])
         for r in ("lowpass", "rms"):
             cols = sl[r]
             if cols.stop == cols.start:
@@ -257,10 +260,7 @@ class IntervalReducer:
             if d == 1:
                 out[:, cols] = buf[ends, cols] if r == "lowpass" else np.abs(buf[ends, cols])
                 continue
-            seg = buf[p0 - self.delay:p0 + (m - 1) * d + self.delay + 1, cols]
-            w = np.lib.stride_tricks.sliding_window_view(seg, len(self.taps), axis=0)[::d]   # (m, c, L)
-            with np.errstate(invalid="ignore", over="ignore"):   # inf/nan samples stay inf/nan
-                out[:, cols] = w @ self.taps if r == "lowpass" else np.sqrt(np.maximum(np.square(w) @ self.taps, 0.0))
+            _fir(buf, p0 - self.delay, cols, m, d, self.taps, r == "rms", out)
         return self._t[ends].copy(), out
 
     def _one(self, e: int, first: int) -> tuple[np.ndarray, np.ndarray]:
@@ -269,10 +269,10 @@ class IntervalReducer:
         p, a = e - self._g0, first - self._g0
         out = np.empty((1, self.width))
         out[0, sl["last"]] = buf[p, sl["last"]]
-        seg = buf[a:p + 1].T[None, :, :]
+        seg = buf[a:p + 1][None, :, :]
         for r in ("mean", "min", "max", "extreme"):
             if sl[r].stop > sl[r].start:
-                out[:, sl[r]] = _reduce(r, seg[:, sl[r], :])
+                out[:, sl[r]] = _reduce(r, seg[:, :, sl[r]])
         for r in ("lowpass", "rms"):
             cols = sl[r]
             if cols.stop == cols.start:
@@ -287,18 +287,81 @@ class IntervalReducer:
 
 
 def _reduce(rule: str, win: np.ndarray) -> np.ndarray:
-    """Statistic over the last axis of (m, c, n) windows."""
+    """Statistic over the middle axis of (m, n, c) windows (m intervals of n samples, c columns)."""
     if rule == "mean":
-        return win.mean(axis=2)
-    if rule == "rms":
-        return np.sqrt(np.mean(np.square(win), axis=2))
+        return win.mean(axis=1)
     if rule == "min":
-        return win.min(axis=2)
+        return win.min(axis=1)
     if rule == "max":
-        return win.max(axis=2)
+        return win.max(axis=1)
     # extreme: the value farthest from 1 (a load share)
-    k = np.argmax(np.abs(win - 1.0), axis=2)
-    return np.take_along_axis(win, k[:, :, None], axis=2)[:, :, 0]
+    k = np.argmax(np.abs(win - 1.0), axis=1)
+    return np.take_along_axis(win, k[:, None, :], axis=1)[:, 0, :]
+
+
+@functools.lru_cache(maxsize=1)
+def _kernel():
+    """The compiled decimation (csrc/runlog/iv_reduce.c) with its ctypes signature."""
+    import ctypes
+
+    from ..physics import clib
+
+    long_, ptr = ctypes.c_long, ctypes.c_void_p
+    return clib.function("iv_fir_decimate", None, ptr, long_, long_, long_, long_, ptr, long_, ctypes.c_int,
+                         ptr, long_)
+
+
+def gather(src: np.ndarray, cols: np.ndarray, out: np.ndarray) -> None:
+    """out[:] = src[:, cols] by the compiled kernel (C-contiguous float64 arrays; the columns
+    are checked here, so the kernel reads nothing outside ``src``)."""
+    cols = np.ascontiguousarray(cols, dtype=np.int64)
+    if src.dtype != np.float64 or out.dtype != np.float64 or not out.flags.c_contiguous \
+            or not (src.flags.c_contiguous or (src.ndim == 2 and src.strides[1] == src.itemsize)):
+        out[:] = src[:, cols]                  # not a layout the kernel takes: numpy does it
+        return
+    if out.shape != (len(src), len(cols)):
+        raise ValueError(f"gather: out has shape {out.shape}, not {(len(src), len(cols))}")
+    if len(cols) and (cols.min() < 0 or cols.max() >= src.shape[1]):
+        raise IndexError(f"gather: columns outside 0..{src.shape[1] - 1}")
+    if len(src) and len(cols):
+        _gather_kernel()(src.ctypes.data, src.strides[0] // src.itemsize, len(src), cols.ctypes.data, len(cols),
+                         out.ctypes.data, out.shape[1])
+
+
+@functools.lru_cache(maxsize=1)
+def _gather_kernel():
+    import ctypes
+
+    from ..physics import clib
+
+    long_, ptr = ctypes.c_long, ctypes.c_void_p
+    return clib.function("iv_gather", None, ptr, long_, long_, ptr, long_, ptr, long_)
+
+
+def _fir(buf: np.ndarray, row0: int, cols: slice, m: int, d: int, taps: np.ndarray, square: bool,
+         out: np.ndarray) -> None:
+    """out[i, cols] = taps . buf[row0 + i d + k, cols] over k (square: sqrt of taps . x^2) for
+    i < m: the compiled kernel over the C-contiguous buffer in place (ctypes releases the GIL
+    while it runs, so the master's thread is not kept waiting)."""
+    assert buf.flags.c_contiguous and out.flags.c_contiguous and buf.dtype == out.dtype == np.float64
+    nt = len(taps)
+    if m <= 0 or cols.stop <= cols.start:
+        return
+    if row0 < 0 or row0 + (m - 1) * d + nt > len(buf):
+        raise IndexError(f"filter window rows {row0}..{row0 + (m - 1) * d + nt} outside the buffer of {len(buf)}")
+    taps = np.ascontiguousarray(taps, dtype=np.float64)
+    item = buf.itemsize
+    _kernel()(buf.ctypes.data + item * (row0 * buf.shape[1] + cols.start), buf.shape[1], cols.stop - cols.start,
+              m, d, taps.ctypes.data, nt, int(square), out.ctypes.data + item * cols.start, out.shape[1])
+
+
+def _fir_reference(buf: np.ndarray, row0: int, cols: slice, m: int, d: int, taps: np.ndarray,
+                   square: bool) -> np.ndarray:
+    """The readable twin of _fir (numpy, strided windows): what the tests hold the kernel to."""
+    seg = buf[row0:row0 + (m - 1) * d + len(taps), cols]
+    w = np.lib.stride_tricks.sliding_window_view(seg, len(taps), axis=0)[::d]        # (m, c, L)
+    with np.errstate(invalid="ignore", over="ignore"):   # inf/nan samples stay inf/nan
+        return w @ taps if not square else np.sqrt(np.maximum(np.square(w) @ taps, 0.0))
 
 
 def interval_steps(step_ns: int, rate_hz: float) -> int:

@@ -32,6 +32,12 @@ writing ~20 MB per simulated second).  At the plot rate the log is about 10x sma
 values are honest at that rate; the full-rate and internal-rate channels are there when asked for.
 The messages are written by runlog/mcapfile.py, many at a time from numpy record arrays.
 
+Where the cost goes (benchmarks/bench_logging.py): the master's thread only takes the start
+instant, lends the master the buffers it records each block into (``record_buffer``: no copy)
+and queues them; the writer thread plans the rows, writes the file's head, takes the logged
+columns out of each block, reduces them (the filter in C, csrc/runlog/iv_reduce.c, called with
+the GIL released) and encodes, compresses and writes.
+
 Times: every message's log_time and publish_time is the *simulation* time in ns, so the data
 section does not depend on the wall clock.  The wall clock is used only to decide when to flush
 (at most ``flush_interval_s`` of wall time is unflushed: what is complete is written, the chunk
@@ -45,6 +51,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+import queue
 import signal
 import sys
 import threading
@@ -65,7 +72,7 @@ LOG_LEVELS = {"OK": "Info", "WARNING": "Warning", "DISCARD": "Warning", "ERROR":
 PROFILE = ""
 LAYOUT = "2"            # metadata system.log_layout: 2 = interval channels (issue 15); 1 = issue 6's
 OVERSAMPLE = 8          # the gearbox FMU's force_at[1..8] (fmu/gearbox.py OVERSAMPLE)
-PENDING_ROWS = 2048     # steps collected before they are reduced and written (four master blocks)
+PENDING_ROWS = 512      # steps collected before they are reduced and written (one master block: little left at the stop)
 PYTHON_ROWS = 256       # Python-path steps collected before they are handed on
 QUEUE_BLOCKS = 32       # blocks waiting for the writer thread before the master waits for it
 
@@ -161,6 +168,7 @@ class McapLogger:
         self.on_flushed = None                # called with the logger after each flush (in the writer thread)
         self._writer = None
         self._stream = None
+        self._started = False
         self._stopped = False
         self._old_sigterm = None
 
@@ -217,9 +225,10 @@ class McapLogger:
         return chosen
 
     def on_start(self, master) -> None:
-        """The master thread plans the rows (rules, reducers, pending layout) and takes the start
-        instant's values; the file -- header, channels, metadata, attachments, scene, the first
-        flush -- is written by the writer thread while the run begins."""
+        """The master thread takes the start instant's values and starts the writer thread; the
+        rest -- the plan of the rows (rules, reducers, pending layout), the file's header,
+        channels, metadata, attachments, scene and first flush -- is the writer thread's, while
+        the run begins."""
         self.step_ns = master.step_ns
         self.sample_period_ns = master.step_ns * self.decimation
         self.interval_steps = intervals.interval_steps(master.step_ns, self.plot_rate_hz)
@@ -230,11 +239,12 @@ class McapLogger:
         self._reader = None
         self.last_logged_ns = 0        # time of the last communication point taken in
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._stream = open(self.path, "wb")
-        self._writer = McapFile(self._stream, chunk_size=self.chunk_size, compression=self.compression,
-                                level=self.compression_level)
-        self._plan_groups()
-        self._plan_pending()
+        self._started = True
+        self._record_cols = None       # the logged variables' columns in the master's record rows
+        self._block_index = None       # those, in the pending layout (writer thread)
+        self._free = queue.LifoQueue()     # record buffers back from the writer thread, the last first (the
+                                       # one most likely still in cache: two take turns when it keeps up)
+        self._lent = {}                # id -> the record buffers lent to the master
         self._last_flush = time.monotonic()
         self._install_sigterm()
         self._row = np.empty(len(self.variables))
@@ -247,7 +257,13 @@ class McapLogger:
         self._submit_python_rows()
 
     def _begin_file(self, master) -> None:
-        """In the writer thread: everything before the first sample (and its flush)."""
+        """In the writer thread: the plan of the rows, everything before the first sample (and
+        its flush)."""
+        self._plan_groups()
+        self._plan_pending()
+        self._stream = open(self.path, "wb")
+        self._writer = McapFile(self._stream, chunk_size=self.chunk_size, compression=self.compression,
+                                level=self.compression_level)
         self._writer.start(profile=PROFILE, library=f"fmu-gearbox {versions().get('fmu-gearbox', '?')} runlog")
         self._register(master)
         self._write_metadata(master)
@@ -259,19 +275,48 @@ class McapLogger:
         self._take_python_row(master, t_ns)
         self._maybe_flush()
 
+    def record_buffer(self, steps: int, width: int):
+        """A buffer for the master to record the next block into (Observer.record_buffer): the
+        writer thread gives it back once it has taken the logged columns out, so the rows reach
+        the writer without a copy.  At most QUEUE_BLOCKS are out at once; then the master waits
+        for the writer thread (as it would for the queue)."""
+        if not self._started or self._stopped:
+            return None
+        try:
+            buf = self._free.get_nowait()
+        except queue.Empty:
+            buf = None
+        if buf is not None and buf.shape != (steps, width):
+            buf = None                                  # another master's shape: let it go
+        if buf is None:
+            if self._thread is not None and len(self._lent) >= QUEUE_BLOCKS:
+                while buf is None:          # the writer thread is behind: wait for a buffer back
+                    try:
+                        buf = self._free.get(timeout=0.05)
+                    except queue.Empty:
+                        if self._error is not None:
+                            self._raise_worker_error()
+            else:
+                buf = np.empty((steps, width))
+                self._lent[id(buf)] = buf
+        return buf
+
     def on_block(self, master, times_ns, rows) -> None:
         """Many macro steps at once (the master's compiled step): the logged values of each step
-        are columns of ``rows`` (master.record_columns); they are gathered (the master reuses
-        ``rows``) and handed to the writer thread."""
+        are columns of ``rows`` (master.record_columns).  Rows recorded into a buffer the logger
+        lent go to the writer thread as they are; other rows are copied (the master reuses them)."""
         self._submit_python_rows()
-        if self._block_index is None:
-            self._block_index = np.asarray(master.record_columns(self.variables), dtype=np.intp)[self._pending_index]
-        # a copy (the master reuses ``rows``); the writer thread picks the logged columns
-        self._submit(("block", np.array(times_ns, dtype=np.int64), rows.copy()))
+        if self._record_cols is None:
+            self._record_cols = np.asarray(master.record_columns(self.variables), dtype=np.intp)
+        base = rows.base if rows.base is not None else rows
+        lent = self._lent.get(id(base))
+        if lent is not base:
+            rows, base = rows.copy(), None
+        self._submit(("block", np.array(times_ns, dtype=np.int64), rows, base))
         self._maybe_flush()
 
     def on_log(self, master, instance: str, status: str, message: str) -> None:
-        if self._writer is None or self._stopped:
+        if not self._started or self._stopped:
             return
         from foxglove.messages import Log, LogLevel, Timestamp
 
@@ -283,7 +328,7 @@ class McapLogger:
         self._submit(("log", t, msg.encode()))
 
     def on_stop(self, master) -> None:
-        if self._stopped or self._writer is None:
+        if self._stopped or not self._started:
             return
         self._stopped = True
         end = {"stop_time_ns": str(master.time_ns), "steps": str(master.step_count),
@@ -294,8 +339,9 @@ class McapLogger:
             self._submit(("stop", end))
             self._join_worker()
         finally:
-            if not self._stream.closed:
+            if self._stream is not None and not self._stream.closed:
                 self._stream.close()
+            self._lent.clear()
             self._restore_sigterm()
 
     # -- the writer thread ----------------------------------------------------------------------------
@@ -304,8 +350,6 @@ class McapLogger:
         ``threaded`` (the default): the compiled master releases the GIL while it steps, so on a
         second core the logging overlaps the run.  One thread and one FIFO queue: the file is the
         same bytes as without the thread (tests/review)."""
-        import queue
-
         self._error: BaseException | None = None
         self._queue = None
         self._thread = None
@@ -329,6 +373,8 @@ class McapLogger:
             try:
                 if self._error is None:
                     self._handle(item)
+                elif item[0] == "block" and item[3] is not None:
+                    self._free.put(item[3])      # not handled after a failure: the buffer goes back
             except BaseException as exc:  # noqa: BLE001 - handed to the master's thread
                 self._error = exc
             finally:
@@ -354,16 +400,22 @@ class McapLogger:
         if kind == "start":
             self._begin_file(item[1])
         elif kind in ("block", "rows"):
-            # the values each group needs, as contiguous arrays: from the master's record block
-            # (its columns: _block_index) or from rows already in the pending layout
+            # queued as they came with the columns of the pending layout in them: a record block
+            # (_block_index) or Python-path rows (_pending_index); the drain gathers them
             t_ns, rows = item[1], item[2]
-            index = self._block_index if kind == "block" else None
-            parts = [{key: (rows[:, index[where]] if index is not None else np.ascontiguousarray(rows[:, where]))
-                      for key, where in lay.items()} for lay in self._layout]
-            self._queued.append((t_ns, parts))
+            if kind == "block":
+                if self._block_index is None:
+                    self._block_index = self._record_cols[self._pending_index]
+                index = self._block_index
+            else:
+                index = self._pending_index
+            self._queued.append((t_ns, rows, index))
             self._queued_rows += len(t_ns)
-            if self._queued_rows >= PENDING_ROWS:
+            lent = item[3] if kind == "block" else None
+            if self._queued_rows >= PENDING_ROWS or lent is not None:
                 self._drain_pending()
+            if lent is not None:
+                self._free.put(lent)      # read: the master may record into it again
         elif kind == "log":
             self._add(self._log_channel, item[1], item[2])
         elif kind == "flush":
@@ -396,9 +448,11 @@ class McapLogger:
                     index += cols.tolist()
             self._layout.append(lay)
         self._pending_index = np.array(index, dtype=np.intp)
-        self._queued: list[tuple[np.ndarray, np.ndarray]] = []      # (t_ns, rows in that layout)
+        # (t_ns, rows, index): the pending layout's columns are rows[:, index] (record rows of a
+        # block, or rows of the Python path in self.variables order)
+        self._queued: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self._queued_rows = 0
-        self._block_index = None
+        self._takes: dict = {}
 
     def _take_python_row(self, master, t_ns: int) -> None:
         if self._reader is None:
@@ -413,7 +467,7 @@ class McapLogger:
         n = self._n_py
         if n:
             self._n_py = 0
-            self._submit(("rows", self._py_t[:n].copy(), self._py_rows[:n][:, self._pending_index]))
+            self._submit(("rows", self._py_t[:n].copy(), self._py_rows[:n].copy()))
 
     def _drain_pending(self) -> None:
         """Reduce the queued rows into intervals, keep the every-step and internal samples, write
@@ -421,17 +475,25 @@ class McapLogger:
         if not self._queued:
             return
         queued, self._queued, self._queued_rows = self._queued, [], 0
-        t_ns = queued[0][0] if len(queued) == 1 else np.concatenate([t for t, _ in queued])
+        t_ns = queued[0][0] if len(queued) == 1 else np.concatenate([t for t, _, _ in queued])
+
+        def take(index, j, key):
+            """The columns of group j's part ``key`` in rows indexed by ``index`` (cached)."""
+            got = self._takes.get((id(index), j, key))
+            if got is None:
+                got = self._takes[(id(index), j, key)] = (index, index[self._layout[j][key]])
+            return got[1]
 
         def part(j, key):
-            pieces = [p[j][key] for _, p in queued]
+            pieces = [rows[:, take(index, j, key)] for _, rows, index in queued]
             return pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
         n = len(t_ns)
         first = self.samples
         self.samples += n
         self.last_logged_ns = int(t_ns[-1])
         for j, (g, lay) in enumerate(zip(self.groups, self._layout)):
-            self._write_intervals(g, *g["reducer"].push(t_ns, [p[j]["reduce"] for _, p in queued]))
+            self._write_intervals(g, *g["reducer"].push(t_ns, [(rows, take(index, j, "reduce"))
+                                                               for _, rows, index in queued]))
             if "fields" in lay:
                 keep = (first + np.arange(n)) % self.decimation == 0
                 g["step_t"].append(t_ns[keep])
@@ -457,7 +519,7 @@ class McapLogger:
     def flush(self) -> None:
         """Write what is complete, close the chunk, flush the file (a SIGKILL after this loses nothing
         written so far); returns when it is done."""
-        if self._writer is None or self._stopped:
+        if not self._started or self._stopped:
             return
         self._submit_python_rows()
         if self._thread is None:

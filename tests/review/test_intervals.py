@@ -14,8 +14,8 @@ import pytest
 from fmu_gearbox.review.reader import RunLog
 from fmu_gearbox.review.spectrum import amplitude_spectrum
 from fmu_gearbox.review.summary import summarize_file
-from fmu_gearbox.runlog.intervals import (IntervalReducer, PASS_FRACTION, STOP_DB, STOP_FRACTION, design_lowpass,
-                                          rule_of)
+from fmu_gearbox.runlog.intervals import (IntervalReducer, PASS_FRACTION, STOP_DB, STOP_FRACTION, _fir,
+                                          _fir_reference, design_lowpass, gather, rule_of)
 from fmu_gearbox.runlog.mcapfile import McapFile
 
 from .fakes import gearbox_values
@@ -65,6 +65,45 @@ def test_pushing_in_other_pieces_gives_the_same_bits():
     _, a, _ = _reduce_all(RULES, x, 10, 512)
     _, b, _ = _reduce_all(RULES, x, 10, 37)
     assert a.tobytes() == b.tobytes()
+
+
+@pytest.mark.parametrize("square", [False, True], ids=["lowpass", "rms"])
+def test_the_compiled_decimation_is_its_numpy_twin(square):
+    """csrc/runlog/iv_reduce.c against _fir_reference on a buffer with other columns around the
+    filtered ones, an offset start row, inf and NaN samples (they stay inf/NaN where the window
+    holds them), for the tap counts of D = 2, 10 and 25."""
+    rng = np.random.default_rng(7)
+    for d in (2, 10, 25):
+        taps = design_lowpass(d)
+        m, width, cols = 17, 11, slice(3, 9)
+        rows = 5 + (m - 1) * d + len(taps) + 4
+        buf = rng.standard_normal((rows, width)) * 1e3
+        buf[40, 4], buf[rows - 6, 7] = np.inf, np.nan
+        out = np.full((m, width), -7.0)
+        _fir(buf, 5, cols, m, d, taps, square, out)
+        want = _fir_reference(buf, 5, cols, m, d, taps, square)
+        np.testing.assert_allclose(out[:, cols], want, rtol=1e-12, atol=1e-9)
+        assert np.array_equal(np.isnan(out[:, cols]), np.isnan(want))
+        assert (out[:, :3] == -7.0).all() and (out[:, 9:] == -7.0).all()     # nothing written beside
+        with pytest.raises(IndexError):
+            _fir(buf, rows - len(taps) + 1, cols, 1, d, taps, square, out)
+
+
+def test_the_compiled_gather_is_numpys_fancy_indexing():
+    """iv_gather takes a block's logged columns (any order, repeats) into a buffer: the same bits
+    as rows[:, cols]; rows that are a slice of a wider buffer work too; a column outside is refused."""
+    rng = np.random.default_rng(11)
+    rows = rng.standard_normal((40, 13))
+    rows[3, 5] = np.nan
+    cols = np.array([12, 0, 5, 5, 7], dtype=np.intp)
+    for src in (rows, rows[7:31]):
+        out = np.empty((len(src), len(cols)))
+        gather(src, cols, out)
+        assert out.tobytes() == src[:, cols].tobytes()
+    with pytest.raises(IndexError):
+        gather(rows, np.array([13]), np.empty((40, 1)))
+    with pytest.raises(ValueError):
+        gather(rows, cols, np.empty((39, len(cols))))
 
 
 def test_the_anti_alias_filter_keeps_the_band_and_folds_nothing_above_it():

@@ -133,6 +133,8 @@ struct fl_instance {
     double last_t, last_h;                 /* the last successful step */
 
     int n;
+    unsigned char *types;                  /* types[vr]: FL_REAL .. FL_STRING (the getters' check,
+                                            * one byte per variable so it stays in cache) */
     double *reals;
     int *integers, *booleans;
     char **strings;                        /* String variables only; never NULL there */
@@ -461,7 +463,7 @@ static void release_instance(fl_instance *in) {
     in->model = NULL;
     free_strings(in, in->strings);
     free_strings(in, in->built_strings);
-    void *blocks[] = {in->reals, in->integers, in->booleans, in->strings, in->built_reals, in->built_integers,
+    void *blocks[] = {in->types, in->reals, in->integers, in->booleans, in->strings, in->built_reals, in->built_integers,
                       in->built_booleans, in->built_strings, in->resources, in->name};
     for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) mem_free(in, blocks[i]);
     fmi2CallbackFreeMemory release = in->release;
@@ -529,6 +531,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     in->state = S_INSTANTIATED;
     size_t n = (size_t)(in->n > 0 ? in->n : 1);
     in->name = text_copy(in, instanceName);
+    in->types = mem(in, n);
+    if (in->types)
+        for (int i = 0; i < in->n; i++) in->types[i] = cfg->variables[i].type;
     in->reals = mem(in, n * sizeof(double));
     in->integers = mem(in, n * sizeof(int));
     in->booleans = mem(in, n * sizeof(int));
@@ -538,7 +543,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     in->built_booleans = mem(in, n * sizeof(int));
     in->built_strings = mem(in, n * sizeof(char *));
     in->resources = decode_resources(in, fmuResourceLocation);
-    if (!in->name || !in->reals || !in->integers || !in->booleans || !in->strings || !in->built_reals ||
+    if (!in->name || !in->types || !in->reals || !in->integers || !in->booleans || !in->strings || !in->built_reals ||
         !in->built_integers || !in->built_booleans || !in->built_strings || !in->resources || load_start_values(in)) {
         instantiate_failed(functions, instanceName, "out of memory");
         release_instance(in);
@@ -731,12 +736,16 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     fl_instance *in = c;
     if (!begin(in, F_GetReal) || !check_arrays(in, F_GetReal, vr, nvr, value)) return fmi2Error;
     refresh_outputs(in);
+    const unsigned char *types = in->types;
+    const double *reals = in->reals;
+    const fmi2ValueReference n = (fmi2ValueReference)in->n;
     for (size_t i = 0; i < nvr; i++) {
-        if (vr[i] >= (fmi2ValueReference)in->n || var(in, vr[i])->type != FL_REAL) {
-            check_vr(in, F_GetReal, vr[i], FL_REAL);
+        fmi2ValueReference r = vr[i];
+        if (r >= n || types[r] != FL_REAL) {
+            check_vr(in, F_GetReal, r, FL_REAL);
             return fmi2Error;
         }
-        value[i] = in->reals[vr[i]];
+        value[i] = reals[r];
     }
     if (TRACING(in)) trace_values(in, F_GetReal, vr, nvr, FL_REAL, value);
     return fmi2OK;
@@ -746,9 +755,15 @@ static fmi2Status get_ints(fl_instance *in, enum fn f, int type, const int *from
                            size_t nvr, int value[]) {
     if (!begin(in, f) || !check_arrays(in, f, vr, nvr, value)) return fmi2Error;
     refresh_outputs(in);
+    const unsigned char *types = in->types;
+    const fmi2ValueReference n = (fmi2ValueReference)in->n;
     for (size_t i = 0; i < nvr; i++) {
-        if (!check_vr(in, f, vr[i], type)) return fmi2Error;
-        value[i] = from[vr[i]];
+        fmi2ValueReference r = vr[i];
+        if (r >= n || types[r] != type) {
+            check_vr(in, f, r, type);
+            return fmi2Error;
+        }
+        value[i] = from[r];
     }
     if (TRACING(in)) trace_values(in, f, vr, nvr, type, value);
     return fmi2OK;

@@ -1,0 +1,101 @@
+"""The MCAP logger on the compiled master's blocks (cosim/master.py ``record_buffer``): the master
+records each block straight into a buffer the logger lent, the writer thread gives it back once
+it has taken the columns out.  What a reader gets must be every step's values as the master saw
+them -- also when the writer falls behind and the master has to wait for a buffer -- and a
+buffer that is not one is refused with its shape named."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from fmu_gearbox.cosim.master import BLOCK_STEPS, Master, TimeSeriesObserver
+from fmu_gearbox.review.reader import RunLog
+from fmu_gearbox.runlog import McapLogger
+from fmu_gearbox.runlog import logger as logger_mod
+
+STOP_NS = 250_000_000          # 2500 steps at 0.1 ms: five blocks
+WATCHED = [("gearbox", "sun_planet[1].force"), ("gearbox", "ring_planet[3].force_max_step"),
+           ("gearbox", "carrier.speed"), ("motor", "shaft.torque"), ("rotor", "shaft.speed")]
+
+
+def _logged_run(heli_dir, path, slow_writer_s: float = 0.0):
+    master = Master.from_ssd(heli_dir)
+    log = McapLogger(path, run_info={"test": "blocks"}, every_step=True, flush_interval_s=None)
+    if slow_writer_s:
+        handle = log._handle
+
+        def slow(item):
+            if item[0] == "block":
+                time.sleep(slow_writer_s)      # the writer thread behind the master
+            handle(item)
+        log._handle = slow
+    series = TimeSeriesObserver(WATCHED)
+    master.add_observer(log)
+    master.add_observer(series)
+    lent = []
+    lend = log.record_buffer
+    log.record_buffer = lambda steps, width: lent.append(lend(steps, width)) or lent[-1]
+    master.run(STOP_NS)
+    return series, lent
+
+
+def _read(path):
+    with RunLog(path) as log:
+        out = {}
+        for inst in sorted({i for i, _ in WATCHED}):
+            t, cols = log.read_instance(inst, tier="step")
+            out[inst] = (t, cols)
+    return out
+
+
+def _check(series, logged):
+    for inst, var in WATCHED:
+        t, cols = logged[inst]
+        assert t.tolist() == series.times_ns
+        want = np.array(series.series(inst, var))
+        assert want.tobytes() == cols[var].astype(np.float64).tobytes(), (inst, var)
+
+
+def test_every_step_reaches_the_log_through_the_lent_buffers(heli_dir, tmp_path):
+    series, lent = _logged_run(heli_dir, tmp_path / "run.mcap")
+    assert len(series.times_ns) == STOP_NS // 100_000 + 1
+    # every block was recorded into a buffer the logger lent (how many it reused depends on
+    # how fast its thread is: the cap is the next test's)
+    assert len(lent) == -(-(STOP_NS // 100_000) // BLOCK_STEPS)
+    assert all(isinstance(b, np.ndarray) and b.shape[0] == BLOCK_STEPS for b in lent)
+    _check(series, _read(tmp_path / "run.mcap"))
+
+
+def test_a_writer_behind_the_master_makes_it_wait_not_lose_rows(heli_dir, tmp_path, monkeypatch):
+    monkeypatch.setattr(logger_mod, "QUEUE_BLOCKS", 2)      # two buffers out at most
+    series, lent = _logged_run(heli_dir, tmp_path / "slow.mcap", slow_writer_s=0.03)
+    assert len({id(b) for b in lent}) <= 2
+    _check(series, _read(tmp_path / "slow.mcap"))
+
+
+def test_a_lent_buffer_of_the_wrong_shape_is_refused_by_name(heli_dir):
+    class Lender:
+        variables = ()
+
+        def on_start(self, master):
+            pass
+
+        def on_step(self, master, t_ns):
+            pass
+
+        def on_block(self, master, times_ns, rows):
+            pass
+
+        def on_stop(self, master):
+            pass
+
+        def record_buffer(self, steps, width):
+            return np.empty((steps, width + 1))
+
+    master = Master.from_ssd(heli_dir)
+    master.add_observer(Lender())
+    with pytest.raises(TypeError, match=r"Lender\.record_buffer: must return a C-contiguous float64 array of shape"):
+        master.run(STOP_NS)
