@@ -299,43 +299,33 @@ def _reduce(rule: str, win: np.ndarray) -> np.ndarray:
     return np.take_along_axis(win, k[:, None, :], axis=1)[:, 0, :]
 
 
-@functools.lru_cache(maxsize=1)
-def _kernel():
-    """The compiled decimation (csrc/runlog/iv_reduce.c) with its ctypes signature."""
+@functools.lru_cache(maxsize=None)
+def _compiled(name: str):
+    """A kernel of csrc/runlog/iv_reduce.c with its ctypes signature (iv_reduce.h)."""
     import ctypes
 
     from ..physics import clib
 
     long_, ptr = ctypes.c_long, ctypes.c_void_p
-    return clib.function("iv_fir_decimate", None, ptr, long_, long_, long_, long_, ptr, long_, ctypes.c_int,
-                         ptr, long_)
+    signatures = {"iv_fir_decimate": (ptr, long_, long_, long_, long_, ptr, long_, ctypes.c_int, ptr, long_),
+                  "iv_gather": (ptr, long_, long_, ptr, long_, ptr, long_)}
+    return clib.function(name, None, *signatures[name])
 
 
 def gather(src: np.ndarray, cols: np.ndarray, out: np.ndarray) -> None:
-    """out[:] = src[:, cols] by the compiled kernel (C-contiguous float64 arrays; the columns
-    are checked here, so the kernel reads nothing outside ``src``)."""
+    """out[:] = src[:, cols] (float64; the rows of ``src`` may be a slice of a wider buffer) by
+    the compiled kernel; the columns are checked here, so it reads nothing outside ``src``."""
     cols = np.ascontiguousarray(cols, dtype=np.int64)
-    if src.dtype != np.float64 or out.dtype != np.float64 or not out.flags.c_contiguous \
-            or not (src.flags.c_contiguous or (src.ndim == 2 and src.strides[1] == src.itemsize)):
-        out[:] = src[:, cols]                  # not a layout the kernel takes: numpy does it
-        return
     if out.shape != (len(src), len(cols)):
         raise ValueError(f"gather: out has shape {out.shape}, not {(len(src), len(cols))}")
     if len(cols) and (cols.min() < 0 or cols.max() >= src.shape[1]):
         raise IndexError(f"gather: columns outside 0..{src.shape[1] - 1}")
-    if len(src) and len(cols):
-        _gather_kernel()(src.ctypes.data, src.strides[0] // src.itemsize, len(src), cols.ctypes.data, len(cols),
-                         out.ctypes.data, out.shape[1])
-
-
-@functools.lru_cache(maxsize=1)
-def _gather_kernel():
-    import ctypes
-
-    from ..physics import clib
-
-    long_, ptr = ctypes.c_long, ctypes.c_void_p
-    return clib.function("iv_gather", None, ptr, long_, long_, ptr, long_, ptr, long_)
+    unit_rows = src.ndim == 2 and src.strides[1] == src.itemsize and src.strides[0] % src.itemsize == 0
+    if src.dtype != np.float64 or out.dtype != np.float64 or not out.flags.c_contiguous or not unit_rows:
+        out[:] = src[:, cols]                  # a layout the kernel does not take: numpy does it
+    elif len(src) and len(cols):
+        _compiled("iv_gather")(src.ctypes.data, src.strides[0] // src.itemsize, len(src), cols.ctypes.data,
+                               len(cols), out.ctypes.data, out.shape[1])
 
 
 def _fir(buf: np.ndarray, row0: int, cols: slice, m: int, d: int, taps: np.ndarray, square: bool,
@@ -343,7 +333,8 @@ def _fir(buf: np.ndarray, row0: int, cols: slice, m: int, d: int, taps: np.ndarr
     """out[i, cols] = taps . buf[row0 + i d + k, cols] over k (square: sqrt of taps . x^2) for
     i < m: the compiled kernel over the C-contiguous buffer in place (ctypes releases the GIL
     while it runs, so the master's thread is not kept waiting)."""
-    assert buf.flags.c_contiguous and out.flags.c_contiguous and buf.dtype == out.dtype == np.float64
+    if not (buf.flags.c_contiguous and out.flags.c_contiguous and buf.dtype == out.dtype == np.float64):
+        raise TypeError("_fir: buf and out must be C-contiguous float64 arrays")
     nt = len(taps)
     if m <= 0 or cols.stop <= cols.start:
         return
@@ -351,8 +342,9 @@ def _fir(buf: np.ndarray, row0: int, cols: slice, m: int, d: int, taps: np.ndarr
         raise IndexError(f"filter window rows {row0}..{row0 + (m - 1) * d + nt} outside the buffer of {len(buf)}")
     taps = np.ascontiguousarray(taps, dtype=np.float64)
     item = buf.itemsize
-    _kernel()(buf.ctypes.data + item * (row0 * buf.shape[1] + cols.start), buf.shape[1], cols.stop - cols.start,
-              m, d, taps.ctypes.data, nt, int(square), out.ctypes.data + item * cols.start, out.shape[1])
+    _compiled("iv_fir_decimate")(buf.ctypes.data + item * (row0 * buf.shape[1] + cols.start), buf.shape[1],
+                                 cols.stop - cols.start, m, d, taps.ctypes.data, nt, int(square),
+                                 out.ctypes.data + item * cols.start, out.shape[1])
 
 
 def _fir_reference(buf: np.ndarray, row0: int, cols: slice, m: int, d: int, taps: np.ndarray,
