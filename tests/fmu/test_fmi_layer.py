@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import re
 import struct
 import subprocess
 
@@ -407,6 +408,24 @@ def test_a_communication_point_off_by_more_than_rounding_is_refused(fmu, error, 
     i = fmu.instance("probe").initialized(1.0 - H)
     assert i.step(1.0 - H, H) == OK
     assert i.step(1.0 + error, H) == (OK if accepted else ERROR)
+    i.free()
+
+
+def test_a_step_past_the_stop_time_of_the_experiment_is_an_error(fmu):
+    """FMI 2.0: with stopTimeDefined, computing past stopTime is fmi2Error (the message names it);
+    reaching it, also by a host's rounding (fmpy steps to points within 1e-9 of it), is not; and
+    fmi2Reset forgets it."""
+    i = fmu.instance("probe")
+    assert i.setup(start=0.0, stop=3 * H) == OK and i.enter() == OK and i.exit() == OK
+    assert _run(i, [(k * H, H) for k in range(2)]) == OK
+    assert i.step(2 * H, (3 * H) * (1 + 5e-10) - 2 * H) == OK, i.last_error()   # "at" the stop time
+    assert i.step(3 * H * (1 + 5e-10), H) == ERROR
+    assert re.fullmatch(r"probe: fmi2DoStep: the step from t = 0\.00300000000\d+ s to 0\.00400000000\d+ s goes "
+                        r"past the stopTime 0\.0030000000000000001 s that fmi2SetupExperiment defined \(by 0\.001 s\)",
+                        i.last_error()), i.last_error()
+    assert i.reset() == OK
+    assert i.setup(start=0.0) == OK and i.enter() == OK and i.exit() == OK
+    assert _run(i, [(k * H, H) for k in range(5)]) == OK, i.last_error()        # no stop time now
     i.free()
 
 

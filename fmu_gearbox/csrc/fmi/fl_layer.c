@@ -129,6 +129,8 @@ struct fl_instance {
     int terminate_requested;               /* fl_request_terminate during the last step */
 
     double start_time, time;               /* fl_start_time, fl_time */
+    int stop_defined;                      /* fmi2SetupExperiment gave a stop time: no step past it */
+    double stop_time;
     int stepped;                           /* at least one step since initialization */
     double last_t, last_h;                 /* the last successful step */
 
@@ -576,6 +578,8 @@ fmi2Status fmi2Reset(fmi2Component c) {
     in->model = NULL;
     in->setup_ok = in->settings_dirty = in->outputs_dirty = in->terminate_requested = 0;
     in->start_time = in->time = in->last_t = in->last_h = 0.0;
+    in->stop_defined = 0;
+    in->stop_time = 0.0;
     in->stepped = 0;
     in->reason[0] = 0;
     in->state = S_INSTANTIATED;
@@ -649,6 +653,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     if (stopTimeDefined && !(stopTime >= startTime))
         return fail(in, F_SetupExperiment, "stopTime %.17g s is before startTime %.17g s", stopTime, startTime);
     in->start_time = in->time = startTime;
+    in->stop_defined = stopTimeDefined ? 1 : 0;
+    in->stop_time = stopTimeDefined ? stopTime : 0.0;
     return fmi2OK;
 }
 
@@ -953,6 +959,15 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
                         "%.17g s (= %.17g s + %.17g s); off by %.3g s", t, expected, in->last_t, in->last_h, t - expected);
         return fail(in, F_DoStep, "currentCommunicationPoint %.17g s: the first step starts at the start time %.17g s; "
                     "off by %.3g s", t, expected, t - expected);
+    }
+    if (in->stop_defined) {
+        /* FMI 2.0 (fmi2SetupExperiment): computing past a defined stopTime is an error.  A host's
+         * last point may overshoot by rounding -- hosts commonly accept 1e-9 relative as "at" it */
+        double over = (t + h) - in->stop_time, allowed = time_tolerance(t + h, in->stop_time, h);
+        if (allowed < 1e-9 * fabs(in->stop_time)) allowed = 1e-9 * fabs(in->stop_time);
+        if (over > allowed)
+            return fail(in, F_DoStep, "the step from t = %.17g s to %.17g s goes past the stopTime %.17g s that "
+                        "fmi2SetupExperiment defined (by %.3g s)", t, t + h, in->stop_time, over);
     }
     clear_problems(in);
     in->terminate_requested = 0;
