@@ -72,7 +72,8 @@ LOG_LEVELS = {"OK": "Info", "WARNING": "Warning", "DISCARD": "Warning", "ERROR":
 PROFILE = ""
 LAYOUT = "2"            # metadata system.log_layout: 2 = interval channels (issue 15); 1 = issue 6's
 OVERSAMPLE = 8          # the gearbox FMU's force_at[1..8] (fmu/gearbox.py OVERSAMPLE)
-PENDING_ROWS = 512      # steps collected before they are reduced and written (one master block: little left at the stop)
+PENDING_ROWS = 512      # steps collected before they are reduced and written (one master block: little is
+                        # left at the stop)
 PYTHON_ROWS = 256       # Python-path steps collected before they are handed on
 QUEUE_BLOCKS = 32       # blocks waiting for the writer thread before the master waits for it
 
@@ -241,7 +242,7 @@ class McapLogger:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._started = True
         self._record_cols = None       # the logged variables' columns in the master's record rows
-        self._block_index = None       # those, in the pending layout (writer thread)
+        self._block_takes = None       # per group, its parts' columns in those rows (writer thread)
         self._free = queue.LifoQueue()     # record buffers back from the writer thread, the last first (the
                                        # one most likely still in cache: two take turns when it keeps up)
         self._lent = {}                # id -> the record buffers lent to the master
@@ -400,16 +401,16 @@ class McapLogger:
         if kind == "start":
             self._begin_file(item[1])
         elif kind in ("block", "rows"):
-            # queued as they came with the columns of the pending layout in them: a record block
-            # (_block_index) or Python-path rows (_pending_index); the drain gathers them
+            # queued as they came, with where each group's parts are in them: a record block
+            # (_block_takes) or Python-path rows (_row_takes); the drain gathers them
             t_ns, rows = item[1], item[2]
             if kind == "block":
-                if self._block_index is None:
-                    self._block_index = self._record_cols[self._pending_index]
-                index = self._block_index
+                if self._block_takes is None:
+                    self._block_takes = self._takes(self._record_cols)
+                takes = self._block_takes
             else:
-                index = self._pending_index
-            self._queued.append((t_ns, rows, index))
+                takes = self._row_takes
+            self._queued.append((t_ns, rows, takes))
             self._queued_rows += len(t_ns)
             lent = item[3] if kind == "block" else None
             if self._queued_rows >= PENDING_ROWS or lent is not None:
@@ -448,11 +449,17 @@ class McapLogger:
                     index += cols.tolist()
             self._layout.append(lay)
         self._pending_index = np.array(index, dtype=np.intp)
-        # (t_ns, rows, index): the pending layout's columns are rows[:, index] (record rows of a
+        self._row_takes = self._takes(np.arange(len(self.variables)))
+        # (t_ns, rows, takes): group j's part ``key`` is rows[:, takes[j][key]] (record rows of a
         # block, or rows of the Python path in self.variables order)
-        self._queued: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self._queued: list[tuple[np.ndarray, np.ndarray, list]] = []
         self._queued_rows = 0
-        self._takes: dict = {}
+
+    def _takes(self, columns: np.ndarray) -> list[dict]:
+        """Per group, the columns of each of its parts in rows whose logged variable k is in
+        column ``columns[k]``."""
+        index = columns[self._pending_index]
+        return [{key: index[where] for key, where in lay.items()} for lay in self._layout]
 
     def _take_python_row(self, master, t_ns: int) -> None:
         if self._reader is None:
@@ -477,23 +484,16 @@ class McapLogger:
         queued, self._queued, self._queued_rows = self._queued, [], 0
         t_ns = queued[0][0] if len(queued) == 1 else np.concatenate([t for t, _, _ in queued])
 
-        def take(index, j, key):
-            """The columns of group j's part ``key`` in rows indexed by ``index`` (cached)."""
-            got = self._takes.get((id(index), j, key))
-            if got is None:
-                got = self._takes[(id(index), j, key)] = (index, index[self._layout[j][key]])
-            return got[1]
-
         def part(j, key):
-            pieces = [rows[:, take(index, j, key)] for _, rows, index in queued]
+            pieces = [rows[:, takes[j][key]] for _, rows, takes in queued]
             return pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
         n = len(t_ns)
         first = self.samples
         self.samples += n
         self.last_logged_ns = int(t_ns[-1])
         for j, (g, lay) in enumerate(zip(self.groups, self._layout)):
-            self._write_intervals(g, *g["reducer"].push(t_ns, [(rows, take(index, j, "reduce"))
-                                                               for _, rows, index in queued]))
+            pieces = [(rows, takes[j]["reduce"]) for _, rows, takes in queued]
+            self._write_intervals(g, *g["reducer"].push(t_ns, pieces))
             if "fields" in lay:
                 keep = (first + np.arange(n)) % self.decimation == 0
                 g["step_t"].append(t_ns[keep])
