@@ -73,6 +73,9 @@ _PYTHONFMU_MODULE_REFERENCES: list = []
 _STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 STATUS_CATEGORIES = ("logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal", "logStatusPending")
 BLOCK_STEPS = 512   # macro steps per call of the compiled step when observers take blocks
+TAPER_STEPS = 64    # the last blocks of a run halve down to about this: an observer working behind
+                    # the master (the logger's writer thread) has one short block left at the end,
+                    # which the run's end waits for, instead of a full one
 
 
 class Observer(Protocol):
@@ -1043,6 +1046,9 @@ class Master:
             if nxt is not None:
                 horizon = min(horizon, -(-nxt // self.step_ns))
         n = max(1, min(horizon - self.step_count, BLOCK_STEPS))
+        left = total - self.step_count
+        if self.observers and TAPER_STEPS < left < 2 * BLOCK_STEPS:
+            n = min(n, -(-left // 2))
         rows = self._record_rows() if self.observers else None
         start = self.step_count
         done = self._compiled_steps(n, rows)

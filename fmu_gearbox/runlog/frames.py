@@ -10,7 +10,9 @@ shorter arc, so the rate must keep a turn between two messages well under 180 de
 The messages are encoded here with numpy, all rows of a block at once: every field written
 explicitly (valid proto3; the SDK's encoder would leave zeros out), so a message's layout is fixed
 but for the varint lengths of its timestamp's seconds and nanoseconds -- the rows are grouped by
-those and each group is one numpy record array (tests/review decode them with the SDK's schema).
+those; per group a template row holds every constant byte and one index scatters the variable
+ones (timestamps, rotations) into a copy per message (tests/review decode them with the SDK's
+schema).
 """
 
 from __future__ import annotations
@@ -22,13 +24,14 @@ import numpy as np
 from .schema import _varint
 
 
+_VARINT_LIMITS = np.array([1 << (7 * k) for k in range(1, 10)], dtype=np.uint64)   # 2^7, 2^14, ...
+
+
 def varint_length(values: np.ndarray) -> np.ndarray:
-    """Bytes of the protobuf varint of each non-negative integer."""
+    """Bytes of the protobuf varint of each non-negative integer (1 + how many of 2^7, 2^14, ...
+    it reaches)."""
     v = np.asarray(values, dtype=np.uint64)
-    n = np.ones(v.shape, dtype=np.int64)
-    for k in range(1, 10):
-        n += v >= np.uint64(1 << (7 * k))
-    return n
+    return np.searchsorted(_VARINT_LIMITS, v, side="right").astype(np.int64) + 1
 
 
 def varint_bytes(values: np.ndarray, length: int) -> np.ndarray:
@@ -50,66 +53,72 @@ class FrameEncoder:
         self._layouts: dict[tuple[int, int], tuple] = {}
 
     def _layout(self, sec_len: int, nsec_len: int):
-        """(dtype, constant fields, per-frame (z, w) field names, varint field names) of one length class."""
+        """(record bytes, template row, byte index) of one length class: the template holds every
+        constant byte; the index says where each message's variable bytes go -- per frame its
+        timestamp's seconds and nanoseconds varints, then the rotation's z and w (float64)."""
         key = (sec_len, nsec_len)
         if key in self._layouts:
             return self._layouts[key]
-        names, formats, consts = [], [], {}
-        zw, stamps = [], []
+        template, where = bytearray(), []
 
         def const(data: bytes):
-            name = f"c{len(names)}"
-            names.append(name)
-            formats.append(f"V{len(data)}")
-            consts[name] = np.frombuffer(data, dtype=f"V{len(data)}")[0]
+            template.extend(data)
 
-        def field(fmt: str) -> str:
-            name = f"f{len(names)}"
-            names.append(name)
-            formats.append(fmt)
-            return name
+        def field(size: int):
+            where.extend(range(len(template), len(template) + size))
+            template.extend(bytes(size))
 
         ts_len = 1 + sec_len + 1 + nsec_len
-        for j, (parent, child, (x, y, z)) in enumerate(self.frames):
+        stamp, rotation = [], []
+        for parent, child, (x, y, z) in self.frames:
             p, c = parent.encode(), child.encode()
             body_len = (2 + ts_len) + (1 + len(_varint(len(p))) + len(p)) + (1 + len(_varint(len(c))) + len(c)) \
                 + 2 + 27 + 2 + 36
             const(b"\x0a" + _varint(body_len) + b"\x0a" + _varint(ts_len) + b"\x08")
-            s_name = field(f"V{sec_len}")
+            start = len(where)
+            field(sec_len)
             const(b"\x10")
-            n_name = field(f"V{nsec_len}")
-            stamps.append((s_name, n_name))
+            field(nsec_len)
+            stamp.append(where[start:])
+            del where[start:]
             translation = b"\x09" + np.float64(x).tobytes() + b"\x11" + np.float64(y).tobytes() + b"\x19" \
                 + np.float64(z).tobytes()
             const(b"\x12" + _varint(len(p)) + p + b"\x1a" + _varint(len(c)) + c + b"\x22\x1b" + translation
                   + b"\x2a\x24\x09" + np.float64(0.0).tobytes() + b"\x11" + np.float64(0.0).tobytes() + b"\x19")
-            z_name = field("<f8")
+            start = len(where)
+            field(8)
             const(b"\x21")
-            w_name = field("<f8")
-            zw.append((z_name, w_name))
-        dtype = np.dtype({"names": names, "formats": formats})
-        self._layouts[key] = (dtype, consts, zw, stamps)
-        return self._layouts[key]
+            field(8)
+            rotation.append(where[start:])
+            del where[start:]
+        # the order of encode's variable bytes: every frame's stamp, then every frame's z and w
+        index = np.array([i for part in stamp for i in part] + [i for part in rotation for i in part], dtype=np.intp)
+        layout = (len(template), np.frombuffer(bytes(template), dtype=np.uint8), index)
+        self._layouts[key] = layout
+        return layout
 
     def encode(self, t_ns: np.ndarray, rows: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-        """[(log times, record array)] of the messages of these rows, one entry per length class."""
+        """[(log times, (n, bytes) uint8 messages)] of these rows, one entry per length class:
+        the template row copied, the variable bytes scattered into it by one index."""
         t_ns = np.asarray(t_ns, dtype=np.int64)
         half = 0.5 * np.where(self.cols >= 0, rows[:, np.maximum(self.cols, 0)], 0.0)
-        sin, cos = np.sin(half), np.cos(half)
+        zw = np.stack([np.sin(half), np.cos(half)], axis=2)          # (n, frames, 2): z, w
         sec, nsec = t_ns // 1_000_000_000, t_ns % 1_000_000_000
         ls, ln = varint_length(sec), varint_length(nsec)
+        frames = len(self.frames)
+        classes = sorted(set(zip(ls.tolist(), ln.tolist())))
         out = []
-        for a, b in sorted(set(zip(ls.tolist(), ln.tolist()))):
-            pick = np.flatnonzero((ls == a) & (ln == b))
-            dtype, consts, zw, stamps = self._layout(a, b)
-            rec = np.empty(len(pick), dtype=dtype)
-            for name, value in consts.items():
-                rec[name] = value
-            s_bytes = varint_bytes(sec[pick], a).view(f"V{a}").reshape(-1)
-            n_bytes = varint_bytes(nsec[pick], b).view(f"V{b}").reshape(-1)
-            for j, ((zn, wn), (sn, nn)) in enumerate(zip(zw, stamps)):
-                rec[sn], rec[nn] = s_bytes, n_bytes
-                rec[zn], rec[wn] = sin[pick, j], cos[pick, j]
+        for a, b in classes:
+            pick = np.flatnonzero((ls == a) & (ln == b)) if len(classes) > 1 else slice(None)
+            size, template, index = self._layout(a, b)
+            stamp = np.concatenate([varint_bytes(sec[pick], a), varint_bytes(nsec[pick], b)], axis=1)
+            n = len(stamp)
+            variable = np.concatenate([np.tile(stamp, (1, frames)),
+                                       np.ascontiguousarray(zw[pick], dtype="<f8").view(np.uint8).reshape(n, -1)],
+                                      axis=1)
+            rec = np.empty((n, size), dtype=np.uint8)
+            rec[:] = template
+            rec[:, index] = variable
             out.append((t_ns[pick], rec))
         return out
 

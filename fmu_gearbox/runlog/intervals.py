@@ -186,10 +186,21 @@ class IntervalReducer:
         """``rows``: consecutive steps, columns in ``input_columns`` order (an array, or a list of
         pieces of consecutive steps, each such an array or a pair (array, index array) whose
         columns ``array[:, index]`` are wanted) -- or, with ``take`` (an index array), the columns
-        ``rows[:, take]``.  Gathered pieces go straight into the reducer's buffer (one copy)."""
-        if len(t_ns) == 0:
+        ``rows[:, take]``.  Gathered pieces go straight into the reducer's buffer (one copy).
+        Returns the intervals now complete (:meth:`append` then :meth:`emit`)."""
+        self.append(t_ns, rows, take)
+        return self.emit()
+
+    def append(self, t_ns: np.ndarray, rows: np.ndarray, take=None) -> None:
+        """Take rows as :meth:`push` does, without reducing yet (the intervals are the same
+        whenever they are emitted)."""
+        if len(t_ns):
+            self._append(np.asarray(t_ns, dtype=np.int64), rows, take)
+
+    def emit(self) -> tuple[np.ndarray, np.ndarray]:
+        """The intervals complete (their filter windows included) and not yet returned."""
+        if self._count == 0:
             return self._none()
-        self._append(np.asarray(t_ns, dtype=np.int64), rows, take)
         return self._emit(self._count - 1 - self.delay)
 
     def finish(self) -> tuple[np.ndarray, np.ndarray]:

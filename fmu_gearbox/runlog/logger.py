@@ -34,9 +34,13 @@ The messages are written by runlog/mcapfile.py, many at a time from numpy record
 
 Where the cost goes (benchmarks/bench_logging.py): the master's thread only takes the start
 instant, lends the master the buffers it records each block into (``record_buffer``: no copy)
-and queues them; the writer thread plans the rows, writes the file's head, takes the logged
-columns out of each block, reduces them (the filter in C, csrc/runlog/iv_reduce.c, called with
-the GIL released) and encodes, compresses and writes.
+and queues them; the writer thread prepares more of those buffers (their page faults are its),
+plans the rows, writes the file's head, takes the logged columns out of each block, reduces them
+(one reducer for all instances; the filter in C, csrc/runlog/iv_reduce.c, called with the GIL
+released) and encodes, compresses (as the messages come: cheap at the stop) and writes.  What
+the master still pays: reading the logged outputs (a mesh force filtered from its per-step mean
+is not read at all), the rows' stores, the queue, and the writer's tail at the stop -- the
+master halves its last blocks, and the writer only takes those in and reduces them at once.
 
 Times: every message's log_time and publish_time is the *simulation* time in ns, so the data
 section does not depend on the wall clock.  The wall clock is used only to decide when to flush
@@ -72,10 +76,16 @@ LOG_LEVELS = {"OK": "Info", "WARNING": "Warning", "DISCARD": "Warning", "ERROR":
 PROFILE = ""
 LAYOUT = "2"            # metadata system.log_layout: 2 = interval channels (issue 15); 1 = issue 6's
 OVERSAMPLE = 8          # the gearbox FMU's force_at[1..8] (fmu/gearbox.py OVERSAMPLE)
-PENDING_ROWS = 512      # steps collected before they are reduced and written (one master block: little is
-                        # left at the stop)
+PENDING_ROWS = 512      # steps collected before they are taken in (one master block: little is left at
+                        # the stop)
+EMIT_ROWS = 256         # a drain of at least this many steps reduces and writes the intervals (a full
+                        # block does; the master's short last blocks wait for the stop, which reduces
+                        # them at once)
 PYTHON_ROWS = 256       # Python-path steps collected before they are handed on
 QUEUE_BLOCKS = 32       # blocks waiting for the writer thread before the master waits for it
+START_SWITCH_INTERVAL_S = 1e-4   # the interpreter's switch interval while the writer writes the file's head
+PREFAULT_BUFFERS = 4    # record buffers the writer thread prepares at the start (while it writes the
+                        # file's head the master needs about this many more than the first)
 
 
 def _text(value) -> str:
@@ -176,6 +186,10 @@ class McapLogger:
     # -- Master seams --------------------------------------------------------------------------------
     def select(self, master) -> list[tuple[str, str]]:
         connected_inputs = {(c.end_element, c.end_connector) for c in master.system.connections}
+        # without the every-step channel a field filtered from another's samples (a mesh force
+        # from its per-step mean, intervals.prefiltered_source) is not read at all
+        d = intervals.interval_steps(master.step_ns, self.plot_rate_hz)
+        every_step = self.every_step or d == 1
         chosen, groups = [], []
         for comp in master.system.components:
             inst = master.instances[comp.name]
@@ -207,18 +221,25 @@ class McapLogger:
                     return (0, first[name])
                 return (1, 0) if (typ, causality) == ("Real", "output") else (2, 0)
             rows.sort(key=rank)
-            fields = make_fields(rows)
-            start = len(chosen)
-            chosen += [(comp.name, f.variable) for f in fields]
-            group = {"name": comp.name, "fields": fields, "codec": Codec(fields),
-                     "cols": slice(start, len(chosen)), "md": inst.md, "path": inst.path,
-                     "parameters": dict(comp.parameters), "multiple": int(getattr(master, "multiples", {}).get(
-                         comp.name, getattr(inst, "multiple", 1)) or 1)}
+            logged = {row[0] for row in rows}
+            multiple = int(getattr(master, "multiples", {}).get(comp.name, getattr(inst, "multiple", 1)) or 1)
+            field_cols = []           # each field's logger column (-1: not read)
+            for name, typ, _unit, _causality in rows:
+                if (not every_step and intervals.rule_of(name, typ, multiple, d) == "lowpass"
+                        and intervals.prefiltered_source(name, logged) != name):
+                    field_cols.append(-1)
+                else:
+                    field_cols.append(len(chosen))
+                    chosen.append((comp.name, name))
+            # the fields (protobuf names and numbers) and their codec are the writer thread's
+            # (_plan_groups): the master's thread only needs the variables
+            group = {"name": comp.name, "rows": rows, "field_cols": field_cols, "md": inst.md, "path": inst.path,
+                     "parameters": dict(comp.parameters), "multiple": multiple}
             if extra:
                 # internal channel: <mesh>[i].force_at[1..8] of every mesh, read after the group
                 meshes = sorted({v.split(".force_at[")[0] for v in extra}, key=_mesh_order)
                 at_vars = [f"{m}.force_at[{k}]" for m in meshes for k in range(1, OVERSAMPLE + 1)]
-                group["internal_fields"] = make_fields([(f"{m}.force", "Real", "N", "output") for m in meshes])
+                group["internal_declared"] = [(f"{m}.force", "Real", "N", "output") for m in meshes]
                 group["internal_cols"] = slice(len(chosen), len(chosen) + len(at_vars))
                 chosen += [(comp.name, v) for v in at_vars]
             groups.append(group)
@@ -246,6 +267,8 @@ class McapLogger:
         self._free = queue.LifoQueue()     # record buffers back from the writer thread, the last first (the
                                        # one most likely still in cache: two take turns when it keeps up)
         self._lent = {}                # id -> the record buffers lent to the master
+        self._buffer_shape = None      # their shape, from the master's first request
+        self._prefaulted = False
         self._last_flush = time.monotonic()
         self._install_sigterm()
         self._row = np.empty(len(self.variables))
@@ -259,9 +282,27 @@ class McapLogger:
 
     def _begin_file(self, master) -> None:
         """In the writer thread: the plan of the rows, everything before the first sample (and
-        its flush)."""
+        its flush).
+
+        This is the writer's one long stretch of Python (about 6 ms).  A thread waiting for the
+        interpreter lock gets it only after the switch interval (5 ms by default) -- the master,
+        back from its first blocks, would wait that long -- so the interval is short while it
+        runs (threaded only; the previous value is restored)."""
+        if self._thread is None:
+            self._write_head(master)
+            return
+        previous = sys.getswitchinterval()
+        sys.setswitchinterval(min(previous, START_SWITCH_INTERVAL_S))
+        try:
+            self._write_head(master)
+        finally:
+            sys.setswitchinterval(previous)
+
+    def _write_head(self, master) -> None:
+        self._prefault_buffers()      # first: the master needs its second buffer after one block
         self._plan_groups()
         self._plan_pending()
+        self._prefault_buffers()      # (if the master had not asked for its first one yet)
         self._stream = open(self.path, "wb")
         self._writer = McapFile(self._stream, chunk_size=self.chunk_size, compression=self.compression,
                                 level=self.compression_level)
@@ -283,6 +324,8 @@ class McapLogger:
         for the writer thread (as it would for the queue)."""
         if not self._started or self._stopped:
             return None
+        if self._buffer_shape is None:
+            self._buffer_shape = (steps, width)      # the writer thread prepares more of these
         try:
             buf = self._free.get_nowait()
         except queue.Empty:
@@ -301,6 +344,23 @@ class McapLogger:
                 buf = np.empty((steps, width))
                 self._lent[id(buf)] = buf
         return buf
+
+    def _prefault_buffers(self) -> None:
+        """In the writer thread, before the file's head: PREFAULT_BUFFERS record buffers of the
+        shape the master asked for, their pages touched here -- a fresh buffer's first writes
+        cost its page faults (about 0.25 ms for 512 steps of helicopter_loop), and this thread
+        has time for them while the master runs its first blocks."""
+        shape = self._buffer_shape
+        if shape is None or self._thread is None or self._prefaulted:
+            return
+        self._prefaulted = True
+        for _ in range(PREFAULT_BUFFERS):
+            if len(self._lent) >= QUEUE_BLOCKS:
+                return
+            buf = np.empty(shape)
+            buf[...] = 0.0               # the pages touched here (numpy lets the GIL go for this)
+            self._lent[id(buf)] = buf
+            self._free.put(buf)
 
     def on_block(self, master, times_ns, rows) -> None:
         """Many macro steps at once (the master's compiled step): the logged values of each step
@@ -423,8 +483,10 @@ class McapLogger:
             self._flush_now()
         elif kind == "stop":
             self._drain_pending()
-            for g in self.groups:
-                self._write_intervals(g, *g["reducer"].finish())
+            if self.groups:
+                t_iv, values = self.reducer.finish()
+                for g in self.groups:
+                    self._write_intervals(g, t_iv, values)
             self._write_step_batches()
             self._write_internal_batches()
             self._writer.add_metadata("run_end", dict(item[1], samples=str(self.samples), intervals=str(self.intervals)))
@@ -434,14 +496,18 @@ class McapLogger:
 
     # -- taking rows ---------------------------------------------------------------------------------
     def _plan_pending(self) -> None:
-        """The pending buffer's columns: per group the reducer's input (its rule order), the
-        fields in order (every-step channel) and the internal columns; ``_pending_index`` maps
-        each to its logger column (self.variables)."""
-        index, self._layout = [], []
+        """The pending buffer's columns: the reducer's input (all groups' fields in its rule
+        order), then per group its fields in order (every-step channel) and its internal
+        columns; ``_pending_index`` maps each to its logger column (self.variables)."""
+        index = np.asarray(self._field_columns, dtype=np.intp)[self.reducer.input_columns].tolist()
+        if any(c < 0 for c in index):    # a field that is not read feeds no rule (select)
+            raise RuntimeError("McapLogger: an interval rule reads a field that select() left out")
+        self._reduce_part = slice(0, len(index))
+        self._layout = []
         for g in self.groups:
-            mine = np.arange(g["cols"].start, g["cols"].stop)
+            mine = np.array(g["field_cols"], dtype=np.intp)      # every field is read with every_step
             lay = {}
-            for key, cols in (("reduce", mine[g["reducer"].input_columns]), ("fields", mine if self.every_step else None),
+            for key, cols in (("fields", mine if self.every_step else None),
                               ("internal", np.arange(g["internal_cols"].start, g["internal_cols"].stop)
                                if "internal_cols" in g else None)):
                 if cols is not None:
@@ -450,16 +516,19 @@ class McapLogger:
             self._layout.append(lay)
         self._pending_index = np.array(index, dtype=np.intp)
         self._row_takes = self._takes(np.arange(len(self.variables)))
-        # (t_ns, rows, takes): group j's part ``key`` is rows[:, takes[j][key]] (record rows of a
-        # block, or rows of the Python path in self.variables order)
-        self._queued: list[tuple[np.ndarray, np.ndarray, list]] = []
+        # (t_ns, rows, takes): the reducer's input is rows[:, takes["reduce"]], group j's part
+        # ``key`` rows[:, takes["groups"][j][key]] (record rows of a block, or rows of the Python
+        # path in self.variables order)
+        self._queued: list[tuple[np.ndarray, np.ndarray, dict]] = []
         self._queued_rows = 0
+        self._unreduced = 0            # steps taken in by the reducer since its last emit
 
-    def _takes(self, columns: np.ndarray) -> list[dict]:
-        """Per group, the columns of each of its parts in rows whose logged variable k is in
-        column ``columns[k]``."""
+    def _takes(self, columns: np.ndarray) -> dict:
+        """The columns of the reducer's input and of each group's parts in rows whose logged
+        variable k is in column ``columns[k]``."""
         index = columns[self._pending_index]
-        return [{key: index[where] for key, where in lay.items()} for lay in self._layout]
+        return {"reduce": index[self._reduce_part],
+                "groups": [{key: index[where] for key, where in lay.items()} for lay in self._layout]}
 
     def _take_python_row(self, master, t_ns: int) -> None:
         if self._reader is None:
@@ -476,24 +545,33 @@ class McapLogger:
             self._n_py = 0
             self._submit(("rows", self._py_t[:n].copy(), self._py_rows[:n].copy()))
 
-    def _drain_pending(self) -> None:
+    def _drain_pending(self, force: bool = False) -> None:
         """Reduce the queued rows into intervals, keep the every-step and internal samples, write
-        what is complete."""
+        what is complete.  The intervals are reduced and written after a drain of at least
+        EMIT_ROWS steps (a full block of the master, or the Python path's rows), after 4 x
+        EMIT_ROWS steps in any case, and with ``force``: the short blocks at a run's end (the
+        master halves its last ones) are only taken in, and reduced together at the stop."""
         if not self._queued:
             return
         queued, self._queued, self._queued_rows = self._queued, [], 0
         t_ns = queued[0][0] if len(queued) == 1 else np.concatenate([t for t, _, _ in queued])
 
         def part(j, key):
-            pieces = [rows[:, takes[j][key]] for _, rows, takes in queued]
+            pieces = [rows[:, takes["groups"][j][key]] for _, rows, takes in queued]
             return pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
         n = len(t_ns)
         first = self.samples
         self.samples += n
         self.last_logged_ns = int(t_ns[-1])
+        if self.groups:
+            self.reducer.append(t_ns, [(rows, takes["reduce"]) for _, rows, takes in queued])
+            self._unreduced += n
+            if n >= EMIT_ROWS or self._unreduced >= 4 * EMIT_ROWS or force:
+                self._unreduced = 0
+                t_iv, values = self.reducer.emit()
+                for g in self.groups:
+                    self._write_intervals(g, t_iv, values)
         for j, (g, lay) in enumerate(zip(self.groups, self._layout)):
-            pieces = [(rows, takes[j]["reduce"]) for _, rows, takes in queued]
-            self._write_intervals(g, *g["reducer"].push(t_ns, pieces))
             if "fields" in lay:
                 keep = (first + np.arange(n)) % self.decimation == 0
                 g["step_t"].append(t_ns[keep])
@@ -532,7 +610,7 @@ class McapLogger:
             self._raise_worker_error()
 
     def _flush_now(self) -> None:
-        self._drain_pending()
+        self._drain_pending(force=True)
         self._write_step_batches()
         self._write_internal_batches()
         self._writer.flush()
@@ -643,25 +721,39 @@ class McapLogger:
 
     # -- set-up --------------------------------------------------------------------------------------
     def _plan_groups(self) -> None:
-        """Per instance (master thread, before the run): the interval rule and source of each
-        field, the reducer, the Sample writer."""
+        """Per instance (writer thread): the fields and their codec, the interval rule and source
+        of each field, the Sample writer; one reducer for the fields of all instances (one
+        buffer, one filter call per rule and block)."""
         d = self.interval_steps
-        for g in self.groups:
+        rules_all, sources_all, self._field_columns, owner = [], [], [], []
+        for j, g in enumerate(self.groups):
+            g["fields"] = make_fields(g["rows"])
+            g["codec"] = Codec(g["fields"])
             names = [f.variable for f in g["fields"]]
             logged = set(names)
             rules = [intervals.rule_of(f.variable, f.type, g["multiple"], d) for f in g["fields"]]
-            sources = [names.index(intervals.prefiltered_source(f.variable, logged)) if r == "lowpass" else j
-                       for j, (f, r) in enumerate(zip(g["fields"], rules))]
+            sources = [names.index(intervals.prefiltered_source(f.variable, logged)) if r == "lowpass" else k
+                       for k, (f, r) in enumerate(zip(g["fields"], rules))]
             g["rules"], g["sources"] = rules, sources
-            g["reducer"] = reducer = intervals.IntervalReducer(rules, sources, d)
-            g["write_samples"] = g["codec"].sample_writer(reducer.output_columns)
-            g["position"] = {int(j): i for i, j in enumerate(reducer.output_columns)}   # field -> reduced column
+            g["first_field"] = len(rules_all)           # its fields' place among all groups' fields
+            sources_all += [g["first_field"] + k for k in sources]
+            rules_all += rules
+            self._field_columns += g["field_cols"]
+            owner += [j] * len(rules)
             if self.every_step:
                 g["step_t"], g["step_rows"], g["step_count"] = [], [], 0
-            if "internal_fields" in g:
+            if "internal_declared" in g:
+                g["internal_fields"] = make_fields(g["internal_declared"])
                 g["internal_codec"] = Codec(g["internal_fields"])
                 g["internal_t"], g["internal_rows"], g["internal_count"] = [], [], 0
             g["frames"] = None
+        self.reducer = reducer = intervals.IntervalReducer(rules_all, sources_all, d)
+        for j, g in enumerate(self.groups):
+            # column i of the reducer's output is field output_columns[i] of all groups' fields
+            local = [int(f) - g["first_field"] if owner[f] == j else None for f in reducer.output_columns]
+            g["write_samples"] = g["codec"].sample_writer(local)
+            g["position"] = {k: i for i, k in enumerate(local) if k is not None}   # field -> reduced column
+            g["reducer"] = reducer
 
     def _register(self, master) -> None:
         """Schemas and channels (writer thread): each channel's metadata says its rate, its filter

@@ -9,6 +9,9 @@ array (opcode, length, channel, sequence, log time, publish time, payload) and i
 entries one arange, so the cost is that of copying the bytes.  Reading stays with the ``mcap``
 package (review/), which also checks what is written here (CRCs, index, summary).
 
+Chunks are compressed as their messages come (one streaming zstd or lz4 frame per chunk, the CRC
+kept up alongside), so closing one -- at the end of a run, say -- only finishes its frame.
+
 Layout: magic, Header, Schemas and Channels as registered, then Chunks (each followed by its
 Message Index records), Metadata and Attachment records between chunks, Data End, and a summary
 section (schemas, channels, statistics, chunk / attachment / metadata indexes, summary offsets),
@@ -65,7 +68,7 @@ class McapFile:
         self.stream = stream
         self.chunk_size = int(chunk_size)
         self.compression = compression
-        self._compress = self._compressor(compression, level)
+        self._new_sink = self._sink_factory(compression, level)
         self.position = 0
         self.schemas: list[bytes] = []          # records, for the summary
         self.channels: list[bytes] = []
@@ -79,21 +82,25 @@ class McapFile:
         self.attachment_indexes: list[bytes] = []
         self.metadata_indexes: list[bytes] = []
         self.attachment_count = self.metadata_count = 0
-        self._parts: list[bytes] = []           # the open chunk's records
+        self._sink = None                       # the open chunk's records, compressed as they come
         self._size = 0
         self._index: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}   # channel -> (log times, offsets)
         self._chunk_start: int | None = None
         self._chunk_end = 0
 
     @staticmethod
-    def _compressor(name: str, level: int):
+    def _sink_factory(name: str, level: int):
+        """A function making the sink of one chunk: records go in as they are added and are
+        compressed then (a chunk's bytes are compressed while the run goes on, not all at its
+        close -- at the end of a run only the last piece is left)."""
         if name == "zstd":
             import zstandard
-            return ("zstd", zstandard.ZstdCompressor(level=level).compress)
+            compressor = zstandard.ZstdCompressor(level=level)
+            return lambda: _ChunkSink("zstd", compressor.compressobj())
         if name == "lz4":
             import lz4.frame
-            return ("lz4", lz4.frame.compress)
-        return ("", lambda b: b)
+            return lambda: _ChunkSink("lz4", lz4.frame.LZ4FrameCompressor())
+        return lambda: _ChunkSink("", None)
 
     def _write(self, data: bytes) -> None:
         self.stream.write(data)
@@ -168,7 +175,9 @@ class McapFile:
             k = min(n - done, max(1, (self.chunk_size - self._size) // width))
             part_t = times[done:done + k]
             offsets = self._size + np.arange(k, dtype=np.int64) * width
-            self._parts.append(frame[done:done + k].tobytes())
+            if self._sink is None:
+                self._sink = self._new_sink()
+            self._sink.add(frame[done:done + k])
             self._size += k * width
             self._index.setdefault(channel, []).append((part_t, offsets))
             t0, t1 = int(part_t.min()), int(part_t.max())
@@ -184,12 +193,11 @@ class McapFile:
 
     def close_chunk(self) -> None:
         """Write the open chunk (if it holds any message) and its message indexes."""
-        if not self._parts:
+        if self._sink is None:
             return
-        raw = b"".join(self._parts)
-        name, compress = self._compress
-        data = compress(raw)
-        content = (struct.pack("<QQQI", self._chunk_start, self._chunk_end, len(raw), zlib.crc32(raw))
+        sink, self._sink = self._sink, None
+        name, data = sink.compression, sink.finish()
+        content = (struct.pack("<QQQI", self._chunk_start, self._chunk_end, sink.size, sink.crc)
                    + _string(name) + struct.pack("<Q", len(data)))
         chunk_start = self.position
         # the record's length counts the compressed records after the fixed fields
@@ -212,8 +220,8 @@ class McapFile:
         self.chunk_indexes.append(_record(OP["chunk_index"], struct.pack(
             "<QQQQ", self._chunk_start, self._chunk_end, chunk_start, chunk_length)
             + struct.pack("<I", len(off_map)) + off_map + struct.pack("<Q", index_length) + _string(name)
-            + struct.pack("<QQ", len(data), len(raw))))
-        self._parts, self._size, self._index = [], 0, {}
+            + struct.pack("<QQ", len(data), sink.size)))
+        self._size, self._index = 0, {}
         self._chunk_start, self._chunk_end = None, 0
 
     # -- metadata, attachments ------------------------------------------------------------------------
@@ -267,3 +275,32 @@ class McapFile:
         crc = zlib.crc32(bytes(summary) + bytes(offsets) + footer_head)
         self._write(bytes(summary) + bytes(offsets) + footer_head + struct.pack("<I", crc) + MAGIC)
         self.stream.flush()
+
+
+class _ChunkSink:
+    """One chunk's records: their CRC and size, and their compressed bytes (a streaming
+    compressor, or the records themselves for "none")."""
+
+    def __init__(self, compression: str, compressor):
+        self.compression = compression
+        self._compressor = compressor
+        self._out: list[bytes] = []
+        self.size = 0
+        self.crc = 0
+        if compression == "lz4":
+            self._out.append(compressor.begin())
+
+    def add(self, records: np.ndarray) -> None:
+        """Records as a C-contiguous uint8 array (read here, not kept)."""
+        view = memoryview(records).cast("B")
+        self.size += len(view)
+        self.crc = zlib.crc32(view, self.crc)
+        piece = self._compressor.compress(view) if self._compressor is not None else bytes(view)
+        if piece:
+            self._out.append(piece)
+
+    def finish(self) -> bytes:
+        """The chunk's compressed records (one zstd or lz4 frame)."""
+        if self._compressor is not None:
+            self._out.append(self._compressor.flush())
+        return b"".join(self._out)

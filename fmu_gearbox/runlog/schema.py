@@ -51,9 +51,12 @@ class Field:
                 "unit": self.unit, "causality": self.causality}
 
 
+_NOT_IDENTIFIER = re.compile(r"[^A-Za-z0-9]+")
+
+
 def identifier(text: str) -> str:
     """A protobuf identifier from any name (letters, digits, underscores; not starting with a digit)."""
-    s = re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_") or "x"
+    s = _NOT_IDENTIFIER.sub("_", text).strip("_") or "x"
     return s if not s[0].isdigit() else "_" + s
 
 
@@ -122,17 +125,17 @@ class Codec:
 
     def __init__(self, fields: list[Field]):
         self.fields = list(fields)
-        self.dtypes = [np.dtype(_DTYPE[f.type]) for f in self.fields]
+        types = {t: np.dtype(_DTYPE[t]) for t in TYPES}
+        self.dtypes = [types[f.type] for f in self.fields]
         self._packed_tags = [_tag(f.number, 2) for f in self.fields]
         self._t_tag = _tag(1, 2)
-        # one Sample = a fixed-layout record: tag, value, tag, value, ... (numpy structured dtype)
-        names, formats = ["k0", "t"], [f"V{len(_tag(1, 1))}", "<f8"]
-        self._sample_tags = [np.frombuffer(_tag(1, 1), dtype=f"V{len(_tag(1, 1))}")[0]]
-        for i, f in enumerate(self.fields):
-            tag = _tag(f.number, _WIRE_SCALAR[f.type])
+        # one Sample = a fixed-layout record: tag, value, tag, value, ... (numpy structured dtype);
+        # the tags, as bytes, in order (the time's first)
+        self._sample_tag_bytes = [_tag(1, 1)] + [_tag(f.number, _WIRE_SCALAR[f.type]) for f in self.fields]
+        names, formats = ["k0", "t"], [f"V{len(self._sample_tag_bytes[0])}", "<f8"]
+        for i, (f, tag) in enumerate(zip(self.fields, self._sample_tag_bytes[1:])):
             names += [f"k{i + 1}", f"v{i}"]
             formats += [f"V{len(tag)}", _DTYPE[f.type]]
-            self._sample_tags.append(np.frombuffer(tag, dtype=f"V{len(tag)}")[0])
         self.sample_dtype = np.dtype({"names": names, "formats": formats})   # packed: no padding
         self.by_number = {f.number: (f, dt) for f, dt in zip(self.fields, self.dtypes)}
 
@@ -151,8 +154,8 @@ class Codec:
         included, so every message of an instance has the same length and layout)."""
         n = len(t_ns)
         rec = np.empty(n, dtype=self.sample_dtype)
-        for i, tag in enumerate(self._sample_tags):
-            rec[f"k{i}"] = tag
+        for i, tag in enumerate(self._sample_tag_bytes):
+            rec[f"k{i}"] = np.frombuffer(tag, dtype=f"V{len(tag)}")[0]
         rec["t"] = np.asarray(t_ns, dtype=np.int64) / 1e9
         for j, dt in enumerate(self.dtypes):
             rec[f"v{j}"] = rows[:, j]
@@ -160,17 +163,22 @@ class Codec:
 
     def sample_writer(self, order=None):
         """A fast :meth:`sample_records`: ``write(t_ns, values) -> (n, bytes) uint8``, the Sample
-        messages of rows whose column i holds field ``order[i]`` (default: the fields in order).
-        The tags are a template row; the values are scattered into it by one index per type."""
-        order = list(range(len(self.fields))) if order is None else [int(j) for j in order]
+        messages of rows whose column i holds field ``order[i]`` (default: the fields in order;
+        None: a column of something else, left out).  The tags are a template row; the values
+        are scattered into it by one index per type."""
+        order = list(range(len(self.fields))) if order is None else [None if j is None else int(j) for j in order]
+        if sorted(j for j in order if j is not None) != list(range(len(self.fields))):
+            raise ValueError(f"sample_writer: order must name each of the {len(self.fields)} fields once")
         size = self.sample_dtype.itemsize
-        template = np.frombuffer(self.sample_records(np.zeros(1, dtype=np.int64),
-                                                     np.zeros((1, len(self.fields)))).tobytes(), dtype=np.uint8)
+        # the message of t = 0 and all values 0: the tags, and zero bytes where the values go
+        template = np.frombuffer(b"".join(tag + bytes(dt.itemsize) for tag, dt in zip(
+            self._sample_tag_bytes, [np.dtype("<f8")] + self.dtypes)), dtype=np.uint8)
         offsets = self.sample_dtype.fields
         t_off = offsets["t"][1]
         groups = {}
         for i, j in enumerate(order):
-            groups.setdefault(self.fields[j].type, []).append((i, offsets[f"v{j}"][1]))
+            if j is not None:
+                groups.setdefault(self.fields[j].type, []).append((i, offsets[f"v{j}"][1]))
         plans = []
         for typ, items in groups.items():
             dt = np.dtype(_DTYPE[typ])

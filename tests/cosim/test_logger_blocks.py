@@ -11,12 +11,12 @@ import time
 import numpy as np
 import pytest
 
-from fmu_gearbox.cosim.master import BLOCK_STEPS, Master, TimeSeriesObserver
+from fmu_gearbox.cosim.master import BLOCK_STEPS, TAPER_STEPS, Master, TimeSeriesObserver
 from fmu_gearbox.review.reader import RunLog
 from fmu_gearbox.runlog import McapLogger
 from fmu_gearbox.runlog import logger as logger_mod
 
-STOP_NS = 250_000_000          # 2500 steps at 0.1 ms: five blocks
+STOP_NS = 250_000_000          # 2500 steps at 0.1 ms: five or more blocks
 WATCHED = [("gearbox", "sun_planet[1].force"), ("gearbox", "ring_planet[3].force_max_step"),
            ("gearbox", "carrier.speed"), ("motor", "shaft.torque"), ("rotor", "shaft.speed")]
 
@@ -35,11 +35,13 @@ def _logged_run(heli_dir, path, slow_writer_s: float = 0.0):
     series = TimeSeriesObserver(WATCHED)
     master.add_observer(log)
     master.add_observer(series)
-    lent = []
+    lent, blocks = [], []
     lend = log.record_buffer
     log.record_buffer = lambda steps, width: lent.append(lend(steps, width)) or lent[-1]
+    on_block = log.on_block
+    log.on_block = lambda m, times, rows: blocks.append(rows) or on_block(m, times, rows)
     master.run(STOP_NS)
-    return series, lent
+    return series, lent, blocks
 
 
 def _read(path):
@@ -60,18 +62,19 @@ def _check(series, logged):
 
 
 def test_every_step_reaches_the_log_through_the_lent_buffers(heli_dir, tmp_path):
-    series, lent = _logged_run(heli_dir, tmp_path / "run.mcap")
+    series, lent, blocks = _logged_run(heli_dir, tmp_path / "run.mcap")
     assert len(series.times_ns) == STOP_NS // 100_000 + 1
     # every block was recorded into a buffer the logger lent (how many it reused depends on
     # how fast its thread is: the cap is the next test's)
-    assert len(lent) == -(-(STOP_NS // 100_000) // BLOCK_STEPS)
+    assert len(lent) == len(blocks) and sum(len(b) for b in blocks) == STOP_NS // 100_000
+    assert all(b.base is buf for b, buf in zip(blocks, lent))
     assert all(isinstance(b, np.ndarray) and b.shape[0] == BLOCK_STEPS for b in lent)
     _check(series, _read(tmp_path / "run.mcap"))
 
 
 def test_a_writer_behind_the_master_makes_it_wait_not_lose_rows(heli_dir, tmp_path, monkeypatch):
     monkeypatch.setattr(logger_mod, "QUEUE_BLOCKS", 2)      # two buffers out at most
-    series, lent = _logged_run(heli_dir, tmp_path / "slow.mcap", slow_writer_s=0.03)
+    series, lent, _blocks = _logged_run(heli_dir, tmp_path / "slow.mcap", slow_writer_s=0.03)
     assert len({id(b) for b in lent}) <= 2
     _check(series, _read(tmp_path / "slow.mcap"))
 
@@ -99,3 +102,53 @@ def test_a_lent_buffer_of_the_wrong_shape_is_refused_by_name(heli_dir):
     master.add_observer(Lender())
     with pytest.raises(TypeError, match=r"Lender\.record_buffer: must return a C-contiguous float64 array of shape"):
         master.run(STOP_NS)
+
+
+def test_the_last_blocks_of_a_run_halve_so_an_observer_behind_has_little_left(heli_dir):
+    """Full blocks until fewer than two are left, then halves down to TAPER_STEPS: the writer
+    thread works on the previous block while the master runs the next, so at the end it has one
+    short block left instead of a full one (the run's end waits for it)."""
+    class Sizes:
+        variables = (("gearbox", "carrier.speed"),)
+        sizes: list = []
+
+        def on_start(self, master):
+            pass
+
+        def on_step(self, master, t_ns):
+            raise AssertionError("the compiled master hands blocks to an observer that takes them")
+
+        def on_block(self, master, times_ns, rows):
+            assert len(times_ns) == len(rows)
+            self.sizes.append(len(rows))
+
+        def on_stop(self, master):
+            pass
+
+    steps = 1100                                   # 0.11 s at 0.1 ms
+    obs = Sizes()
+    master = Master.from_ssd(heli_dir)
+    master.add_observer(obs)
+    master.run(steps * 100_000)
+    assert BLOCK_STEPS == 512 and TAPER_STEPS == 64
+    assert obs.sizes == [512, 294, 147, 74, 37, 36] and sum(obs.sizes) == steps
+
+
+def test_a_mesh_force_filtered_from_its_per_step_mean_is_not_read(heli_dir, tmp_path):
+    """Without the every-step channel the interval channel's ``force`` of a mesh is the low-passed
+    ``force_mean_step`` (intervals.prefiltered_source): the master does not read ``force`` at all,
+    and the field is still in the channel.  With every_step it is read (its batches need it)."""
+    for every_step in (False, True):
+        master = Master.from_ssd(heli_dir)
+        log = McapLogger(tmp_path / f"f{every_step}.mcap", run_info={}, every_step=every_step, flush_interval_s=None)
+        master.add_observer(log)
+        master.run(20_000_000)
+        read = set(log.variables)
+        assert (("gearbox", "sun_planet[1].force") in read) is every_step
+        assert (("gearbox", "ring_planet[4].te") in read) is every_step
+        assert ("gearbox", "sun_planet[1].force_mean_step") in read and ("gearbox", "carrier.speed") in read
+        with RunLog(tmp_path / f"f{every_step}.mcap") as run:
+            t, cols = run.read_instance("gearbox", tier="interval")
+        assert len(t) == 21 and np.all(np.isfinite(cols["sun_planet[1].force"]))
+        # the interval value of force is that of its per-step mean: the same filter of the same samples
+        assert cols["sun_planet[1].force"].tobytes() == cols["sun_planet[1].force_mean_step"].tobytes()

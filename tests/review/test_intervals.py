@@ -67,6 +67,24 @@ def test_pushing_in_other_pieces_gives_the_same_bits():
     assert a.tobytes() == b.tobytes()
 
 
+def test_taking_rows_in_and_reducing_later_gives_the_same_intervals():
+    """The logger takes the master's short last blocks in (append) and reduces them at the stop
+    (emit, finish): the same intervals, bit for bit, as reducing after every piece."""
+    x = np.random.default_rng(4).standard_normal((1100, len(RULES)))
+    _, a, _ = _reduce_all(RULES, x, 10, 100)
+    r = IntervalReducer(RULES, list(range(len(RULES))), 10)
+    t = np.arange(len(x), dtype=np.int64) * STEP_NS
+    outs = []
+    for a0, a1 in ((0, 512), (512, 806), (806, 953), (953, 1027), (1027, 1064), (1064, 1100)):
+        r.append(t[a0:a1], x[a0:a1][:, r.input_columns])
+        if a1 == 512:
+            outs.append(r.emit())
+    outs += [r.emit(), r.finish()]
+    b = np.empty_like(a)
+    b[:, r.output_columns] = np.concatenate([o[1] for o in outs])
+    assert b.tobytes() == a.tobytes()
+
+
 @pytest.mark.parametrize("square", [False, True], ids=["lowpass", "rms"])
 def test_the_compiled_decimation_is_its_numpy_twin(square):
     """csrc/runlog/iv_reduce.c against _fir_reference on a buffer with other columns around the
@@ -179,6 +197,28 @@ def test_the_file_passes_the_mcap_readers_checks(tmp_path):
     assert sorted(stream) == sorted(indexed)
     assert sum(summary.statistics.channel_message_counts.values()) == len(stream)
     assert len(summary.chunk_indexes) == summary.statistics.chunk_count > 3
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4", "none"])
+def test_chunks_compressed_as_messages_come_read_back_with_their_crcs(compression):
+    """Each chunk is one streaming zstd/lz4 frame fed message block by message block: the mcap
+    package decompresses it, checks its CRC and finds every message through the index."""
+    from mcap.reader import make_reader
+
+    buf = io.BytesIO()
+    w = McapFile(buf, chunk_size=3000, compression=compression, level=-1)
+    w.start("", "t")
+    c = w.register_channel("/x", "raw", 0, {})
+    payload = (np.arange(100 * 50) % 251).astype(np.uint8).reshape(100, 50)
+    for a in range(0, 100, 7):                       # blocks that straddle the chunks
+        w.add_messages(c, np.arange(a, min(a + 7, 100)) * 1000, payload[a:a + 7], a)
+    w.finish()
+    buf.seek(0)
+    reader = make_reader(buf, validate_crcs=True)
+    got = [(m.log_time, bytes(m.data)) for _s, _c, m in reader.iter_messages()]
+    assert got == [(k * 1000, payload[k].tobytes()) for k in range(100)]
+    chunks = reader.get_summary().chunk_indexes
+    assert len(chunks) > 1 and all(ci.compression == ("" if compression == "none" else compression) for ci in chunks)
 
 
 def test_messages_added_many_at_a_time_equal_one_at_a_time():

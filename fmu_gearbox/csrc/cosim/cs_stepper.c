@@ -4,6 +4,9 @@
 #include "cs_stepper.h"
 
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #define FMI2_WARNING 1
 
@@ -98,14 +101,41 @@ static int macro_step(cs_plan *p, long long k) {
     return 0;
 }
 
+/* The record rows are written with non-temporal stores where the processor has them (SSE2): the
+ * rows go to memory without being read into this core's cache first.  Why: an observer reads
+ * them on another core (the MCAP logger's writer thread, while the next block runs), so ordinary
+ * stores found each line in that core's cache and paid to take it back -- measured on
+ * helicopter_loop, recording a row cost 0.39 us a step with four buffers in turn, and 0.1 us with
+ * these stores, one buffer or four.  The sfence at the end of a call makes
+ * them visible before the caller hands the block on. */
+#if defined(__SSE2__)
+static void put(double *dst, const double *src, int n) {
+    for (int j = 0; j < n; j++) {
+        long long bits;
+        memcpy(&bits, &src[j], sizeof bits);
+        _mm_stream_si64((long long *)&dst[j], bits);
+    }
+}
+static void put1(double *dst, double v) {
+    long long bits;
+    memcpy(&bits, &v, sizeof bits);
+    _mm_stream_si64((long long *)dst, bits);
+}
+static void fence(void) { _mm_sfence(); }
+#else
+static void put(double *dst, const double *src, int n) { memcpy(dst, src, sizeof(double) * (size_t)n); }
+static void put1(double *dst, double v) { *dst = v; }
+static void fence(void) {}
+#endif
+
 static void record(const cs_plan *p, double *row) {
     for (int i = 0; i < p->n_inst; i++) {
         const cs_instance *s = &p->inst[i];
-        memcpy(row, s->real_val, sizeof(double) * (size_t)s->n_real);
+        put(row, s->real_val, s->n_real);
         row += s->n_real;
-        for (int j = 0; j < s->n_int; j++) *row++ = s->int_val[j];
-        for (int j = 0; j < s->n_bool; j++) *row++ = s->bool_val[j];
-        memcpy(row, s->in_val, sizeof(double) * (size_t)s->n_in);
+        for (int j = 0; j < s->n_int; j++) put1(row++, s->int_val[j]);
+        for (int j = 0; j < s->n_bool; j++) put1(row++, s->bool_val[j]);
+        put(row, s->in_val, s->n_in);
         row += s->n_in;
     }
 }
@@ -114,8 +144,9 @@ GM_API int cs_run(cs_plan *p, long long k0, int n, double *rec) {
     if (p->n_inst > 256) return fail(p, -1, 0, 3, k0), 0;
     int width = rec ? cs_record_width(p) : 0;
     for (int i = 0; i < n; i++) {
-        if (macro_step(p, k0 + i)) return i;
+        if (macro_step(p, k0 + i)) { if (rec) fence(); return i; }
         if (rec) record(p, rec + (size_t)i * width);
     }
+    if (rec) fence();
     return n;
 }

@@ -3,20 +3,42 @@
 
 #include <math.h>
 
-/* o[c] += w * r[c] (square: w * r[c]^2) for c < n: independent elementwise sums (each o[c] adds
- * its taps in order, so vectorized or not the bits are the same). */
-#if defined(__GNUC__) && !defined(__clang__)
-/* vectorized here though the package builds at -O2 (no FMA either way: -ffp-contract=off) */
+#define LANES 8           /* columns summed side by side in registers (two AVX2 or four SSE2 vectors) */
+#define COLUMN_BLOCK 32   /* columns per pass: a filter window of them stays in the L1 cache */
+
+/* o[c] = sum over k of taps[k] * x[k][c] (square: of taps[k] * x[k][c]^2) for c < w, x[k] being
+ * row + k * ldx.  Each sum starts at 0 and adds its taps in order k = 0, 1, ... -- vectorized
+ * across columns or not, and in the AVX2 version the loader picks where the processor has it,
+ * every column's arithmetic is the same (-ffp-contract=off keeps FMA out): the same bits. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+__attribute__((optimize("O3"), target_clones("avx2", "default")))
+#elif defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("O3")))
 #endif
-static void axpy_row(double *restrict o, const double *restrict r, double w, long n, int square) {
-    if (square)
-        for (long c = 0; c < n; c++) o[c] += w * (r[c] * r[c]);
-    else
-        for (long c = 0; c < n; c++) o[c] += w * r[c];
+static void fir_columns(const double *restrict row, long ldx, long w, const double *restrict taps, long ntaps,
+                        int square, double *restrict o) {
+    long c = 0;
+    for (; c + LANES <= w; c += LANES) {
+        double acc[LANES] = {0.0};
+        for (long k = 0; k < ntaps; k++) {
+            const double *r = row + k * ldx + c;
+            const double t = taps[k];
+            if (square)
+                for (int l = 0; l < LANES; l++) acc[l] += t * (r[l] * r[l]);
+            else
+                for (int l = 0; l < LANES; l++) acc[l] += t * r[l];
+        }
+        for (int l = 0; l < LANES; l++) o[c + l] = acc[l];
+    }
+    for (; c < w; c++) {
+        double acc = 0.0;
+        for (long k = 0; k < ntaps; k++) {
+            const double v = row[k * ldx + c];
+            acc += taps[k] * (square ? v * v : v);
+        }
+        o[c] = acc;
+    }
 }
-
-#define COLUMN_BLOCK 32   /* columns per pass: a filter window of them stays in the L1 cache */
 
 GM_API void iv_fir_decimate(const double *x, long ldx, long nc, long m, long d, const double *taps, long ntaps,
                             int square, double *out, long ldo) {
@@ -26,9 +48,7 @@ GM_API void iv_fir_decimate(const double *x, long ldx, long nc, long m, long d, 
         long w = nc - c0 < COLUMN_BLOCK ? nc - c0 : COLUMN_BLOCK;
         for (long i = 0; i < m; i++) {
             double *o = out + i * ldo + c0;
-            const double *row = x + i * d * ldx + c0;
-            for (long c = 0; c < w; c++) o[c] = 0.0;
-            for (long k = 0; k < ntaps; k++) axpy_row(o, row + k * ldx, taps[k], w, square);
+            fir_columns(x + i * d * ldx + c0, ldx, w, taps, ntaps, square, o);
             if (square)
                 for (long c = 0; c < w; c++) o[c] = sqrt(o[c] < 0.0 ? 0.0 : o[c]);   /* NaN stays NaN */
         }
