@@ -36,7 +36,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-REPEATS = 5
+REPEATS = 9       # fresh processes per mode: this machine's noise is +-2 %, the effects measured are a few %
 SIMULATED_NS = 2_000_000_000
 RUN = r"""
 import json, sys, threading, time

@@ -185,6 +185,7 @@ class _Instance:
         # vrs read after a step, by FMI call type (an Enumeration is read and set as an Integer)
         self.read: dict[str, list[int]] = {t: [] for t in ssp.FMI_CALL_TYPES}
         self.names_of: dict[str, list[str]] = {t: [] for t in ssp.FMI_CALL_TYPES}
+        self._wanted: set[str] = set()        # every name in names_of (the read set grows one by one)
         self.values: dict[str, object] = {}         # linked outputs, inputs set, Integer/Boolean/String reads
         self.linked: list[str] = []                  # outputs that are a connection's source
         self._set_arrays: dict[tuple, tuple] = {}   # input names -> (vr array, value array, view)
@@ -210,7 +211,8 @@ class _Instance:
         if linked and name not in self.linked:
             self.linked.append(name)
             self._get_arrays = None
-        if name not in self.names_of[call_type]:
+        if name not in self._wanted:
+            self._wanted.add(name)
             self.names_of[call_type].append(name)
             self.read[call_type].append(v.valueReference)
             self._get_arrays = None     # rebuilt for the new read set

@@ -83,7 +83,7 @@ EMIT_ROWS = 256         # a drain of at least this many steps reduces and writes
                         # them at once)
 PYTHON_ROWS = 256       # Python-path steps collected before they are handed on
 QUEUE_BLOCKS = 32       # blocks waiting for the writer thread before the master waits for it
-START_SWITCH_INTERVAL_S = 1e-4   # the interpreter's switch interval while the writer writes the file's head
+SWITCH_INTERVAL_S = 2e-4   # the interpreter's switch interval while the writer thread runs (McapLogger)
 PREFAULT_BUFFERS = 4    # record buffers the writer thread prepares at the start (while it writes the
                         # file's head the master needs about this many more than the first)
 
@@ -225,8 +225,8 @@ class McapLogger:
             multiple = int(getattr(master, "multiples", {}).get(comp.name, getattr(inst, "multiple", 1)) or 1)
             field_cols = []           # each field's logger column (-1: not read)
             for name, typ, _unit, _causality in rows:
-                if (not every_step and intervals.rule_of(name, typ, multiple, d) == "lowpass"
-                        and intervals.prefiltered_source(name, logged) != name):
+                if (not every_step and intervals.prefiltered_source(name, logged) != name
+                        and intervals.rule_of(name, typ, multiple, d) == "lowpass"):
                     field_cols.append(-1)
                 else:
                     field_cols.append(len(chosen))
@@ -282,23 +282,7 @@ class McapLogger:
 
     def _begin_file(self, master) -> None:
         """In the writer thread: the plan of the rows, everything before the first sample (and
-        its flush).
-
-        This is the writer's one long stretch of Python (about 6 ms).  A thread waiting for the
-        interpreter lock gets it only after the switch interval (5 ms by default) -- the master,
-        back from its first blocks, would wait that long -- so the interval is short while it
-        runs (threaded only; the previous value is restored)."""
-        if self._thread is None:
-            self._write_head(master)
-            return
-        previous = sys.getswitchinterval()
-        sys.setswitchinterval(min(previous, START_SWITCH_INTERVAL_S))
-        try:
-            self._write_head(master)
-        finally:
-            sys.setswitchinterval(previous)
-
-    def _write_head(self, master) -> None:
+        its flush)."""
         self._prefault_buffers()      # first: the master needs its second buffer after one block
         self._plan_groups()
         self._plan_pending()
@@ -418,6 +402,12 @@ class McapLogger:
             return
         self._queue = queue.Queue(maxsize=QUEUE_BLOCKS)
         self._thread = threading.Thread(target=self._work, name=f"McapLogger {self.path.name}", daemon=True)
+        # A thread waiting for the interpreter lock gets it after the switch interval (5 ms by
+        # default) at the latest: the master, back from a block while this thread runs Python
+        # (the file's head, about 6 ms, at the start), would wait up to that.  Shorter while the
+        # thread runs (measured: the same best time, a steadier one); restored when it ends.
+        self._switch_interval = sys.getswitchinterval()
+        sys.setswitchinterval(min(self._switch_interval, SWITCH_INTERVAL_S))
         self._thread.start()
 
     def _submit(self, item) -> None:
@@ -446,8 +436,11 @@ class McapLogger:
 
     def _join_worker(self) -> None:
         if self._thread is not None:
-            self._thread.join()
-            self._thread = None
+            try:
+                self._thread.join()
+            finally:
+                self._thread = None
+                sys.setswitchinterval(self._switch_interval)
         if self._error is not None:
             self._raise_worker_error()
 
@@ -571,6 +564,7 @@ class McapLogger:
                 t_iv, values = self.reducer.emit()
                 for g in self.groups:
                     self._write_intervals(g, t_iv, values)
+                self._writer.settle()
         for j, (g, lay) in enumerate(zip(self.groups, self._layout)):
             if "fields" in lay:
                 keep = (first + np.arange(n)) % self.decimation == 0

@@ -191,6 +191,12 @@ class McapFile:
         self.message_count += n
         self.channel_counts[channel] = self.channel_counts.get(channel, 0) + n
 
+    def settle(self) -> None:
+        """Compress now what the open chunk's compressor holds back (the writer calls this when it
+        has written a block of messages, so that closing the chunk at the end is quick)."""
+        if self._sink is not None:
+            self._sink.settle()
+
     def close_chunk(self) -> None:
         """Write the open chunk (if it holds any message) and its message indexes."""
         if self._sink is None:
@@ -298,6 +304,15 @@ class _ChunkSink:
         piece = self._compressor.compress(view) if self._compressor is not None else bytes(view)
         if piece:
             self._out.append(piece)
+
+    def settle(self) -> None:
+        """Compress what the compressor holds back (zstd keeps up to a block of 128 KB): then
+        closing the chunk has only what came since."""
+        if self.compression == "zstd":
+            import zstandard
+            piece = self._compressor.flush(zstandard.COMPRESSOBJ_FLUSH_BLOCK)
+            if piece:
+                self._out.append(piece)
 
     def finish(self) -> bytes:
         """The chunk's compressed records (one zstd or lz4 frame)."""

@@ -6,6 +6,7 @@ buffer that is not one is refused with its shape named."""
 
 from __future__ import annotations
 
+import sys
 import time
 
 import numpy as np
@@ -62,7 +63,9 @@ def _check(series, logged):
 
 
 def test_every_step_reaches_the_log_through_the_lent_buffers(heli_dir, tmp_path):
+    before = sys.getswitchinterval()
     series, lent, blocks = _logged_run(heli_dir, tmp_path / "run.mcap")
+    assert sys.getswitchinterval() == before       # shortened while the writer thread ran, then restored
     assert len(series.times_ns) == STOP_NS // 100_000 + 1
     # every block was recorded into a buffer the logger lent (how many it reused depends on
     # how fast its thread is: the cap is the next test's)
