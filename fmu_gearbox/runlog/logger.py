@@ -88,6 +88,28 @@ PREFAULT_BUFFERS = 4    # record buffers the writer thread prepares at the start
                         # file's head the master needs about this many more than the first)
 
 
+_SWITCH = {"threads": 0, "saved": None}
+_SWITCH_LOCK = threading.Lock()
+
+
+def _short_switch_interval(on: bool) -> None:
+    """A writer thread starts (on) or ends.  A thread waiting for the interpreter lock gets it
+    after the switch interval (5 ms by default) at the latest: the master, back from a block while
+    a writer thread runs Python (the file's head, about 6 ms, at the start), would wait up to
+    that.  So while any writer thread runs the interval is SWITCH_INTERVAL_S (measured: the same
+    best time, a steadier one), and the process's own value is back when the last one ends."""
+    with _SWITCH_LOCK:
+        if on:
+            if _SWITCH["threads"] == 0:
+                _SWITCH["saved"] = sys.getswitchinterval()
+                sys.setswitchinterval(min(_SWITCH["saved"], SWITCH_INTERVAL_S))
+            _SWITCH["threads"] += 1
+        elif _SWITCH["threads"] > 0:
+            _SWITCH["threads"] -= 1
+            if _SWITCH["threads"] == 0:
+                sys.setswitchinterval(_SWITCH["saved"])
+
+
 def _text(value) -> str:
     return value if isinstance(value, str) else json.dumps(value, sort_keys=True, default=str)
 
@@ -384,6 +406,9 @@ class McapLogger:
             self._submit(("stop", end))
             self._join_worker()
         finally:
+            if self._thread is not None:     # the writer failed before the stop reached it: left behind
+                self._thread = None
+                _short_switch_interval(False)
             if self._stream is not None and not self._stream.closed:
                 self._stream.close()
             self._lent.clear()
@@ -402,12 +427,7 @@ class McapLogger:
             return
         self._queue = queue.Queue(maxsize=QUEUE_BLOCKS)
         self._thread = threading.Thread(target=self._work, name=f"McapLogger {self.path.name}", daemon=True)
-        # A thread waiting for the interpreter lock gets it after the switch interval (5 ms by
-        # default) at the latest: the master, back from a block while this thread runs Python
-        # (the file's head, about 6 ms, at the start), would wait up to that.  Shorter while the
-        # thread runs (measured: the same best time, a steadier one); restored when it ends.
-        self._switch_interval = sys.getswitchinterval()
-        sys.setswitchinterval(min(self._switch_interval, SWITCH_INTERVAL_S))
+        _short_switch_interval(True)
         self._thread.start()
 
     def _submit(self, item) -> None:
@@ -440,7 +460,7 @@ class McapLogger:
                 self._thread.join()
             finally:
                 self._thread = None
-                sys.setswitchinterval(self._switch_interval)
+                _short_switch_interval(False)
         if self._error is not None:
             self._raise_worker_error()
 

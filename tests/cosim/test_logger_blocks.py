@@ -155,3 +155,21 @@ def test_a_mesh_force_filtered_from_its_per_step_mean_is_not_read(heli_dir, tmp_
         assert len(t) == 21 and np.all(np.isfinite(cols["sun_planet[1].force"]))
         # the interval value of force is that of its per-step mean: the same filter of the same samples
         assert cols["sun_planet[1].force"].tobytes() == cols["sun_planet[1].force_mean_step"].tobytes()
+
+
+def test_two_loggers_at_once_give_the_switch_interval_back_when_the_last_ends(tmp_path):
+    """While a writer thread runs the interpreter's switch interval is short (runlog/logger.py);
+    with two loggers whose threads overlap, the process's own value is back only after both."""
+    from fmu_gearbox.runlog.logger import SWITCH_INTERVAL_S
+
+    own = sys.getswitchinterval()
+    short = min(own, SWITCH_INTERVAL_S)
+    logs = [McapLogger(tmp_path / f"{k}.mcap", run_info={}) for k in "ab"]
+    for log in logs:
+        log._handle = lambda item: None            # nothing to write: the thread only waits for the stop
+        log._start_worker()
+        assert sys.getswitchinterval() == pytest.approx(short, rel=1e-9)
+    for log, after in zip(logs, (short, own)):
+        log._queue.put(("stop", {}))
+        log._join_worker()
+        assert sys.getswitchinterval() == pytest.approx(after, rel=1e-9)
