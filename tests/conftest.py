@@ -1,7 +1,10 @@
 """The lab: the FMUs built once per test session into a temporary exports/ folder next to a copy
 of systems/, so the systems' ``../../exports/<name>.fmu`` sources resolve as in the repository.
 One for the whole session (the co-simulation and the sweep tests share it: a build of every FMU
-is the suite's most expensive set-up)."""
+is the suite's most expensive set-up).
+
+The opt-in markers: tests that need a tool `make test` does not install run only when ``-m``
+selects their marker; otherwise they are deselected, not counted as skips."""
 
 from __future__ import annotations
 
@@ -12,6 +15,26 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+OPT_IN_MARKERS = {
+    "browser": "needs Debian's chromium-headless-shell (make browser-test: pytest -m browser tests/review)",
+    "win64": "needs x86_64-w64-mingw32-gcc and wine (make win64: pytest -m win64 tests/fmu)",
+}
+
+
+def pytest_configure(config):
+    for name, why in OPT_IN_MARKERS.items():
+        config.addinivalue_line("markers", f"{name}: {why}; deselected unless -m selects it")
+
+
+def pytest_collection_modifyitems(config, items):
+    selected = config.getoption("markexpr") or ""
+    out = {name for name in OPT_IN_MARKERS if name not in selected}
+    kept, dropped = [], []
+    for item in items:
+        (dropped if any(item.get_closest_marker(name) for name in out) else kept).append(item)
+    if dropped:
+        config.hook.pytest_deselected(items=dropped)
+        items[:] = kept
 
 
 def build_lab(root: Path) -> Path:
