@@ -254,13 +254,24 @@ class IntervalReducer:
 
     def _regular(self, e0: int, m: int) -> tuple[np.ndarray, np.ndarray]:
         """m full intervals ending at e0, e0 + D, ...: the statistics over the (m, D) row blocks
-        of the buffer (views), the filter by the compiled kernel (_fir)."""
-        d, buf, sl = self.d, self._buf, self.slices
-        p0 = e0 - self._g0
-        out = np.empty((m, self.width))
+        of the buffer (views)."""
+        d, p0 = self.d, e0 - self._g0
         ends = slice(p0, p0 + (m - 1) * d + 1, d)
+        win = self._buf[p0 - d + 1:p0 + (m - 1) * d + 1].reshape(m, d, self.width)     # interval k: win[k]
+        return self._t[ends].copy(), self._values(ends, win, p0)
+
+    def _one(self, e: int, first: int) -> tuple[np.ndarray, np.ndarray]:
+        """One interval ending at sample e whose statistics cover samples first .. e."""
+        p, a = e - self._g0, first - self._g0
+        return self._t[p:p + 1].copy(), self._values(slice(p, p + 1), self._buf[a:p + 1][None, :, :], p)
+
+    def _values(self, ends: slice, win: np.ndarray, p0: int) -> np.ndarray:
+        """The values of the intervals ending at the buffer rows ``ends`` (the first at row p0,
+        then every D-th): ``win[k]`` the rows of interval k's statistics, the filter centred on
+        each end by the compiled kernel (_fir)."""
+        buf, sl, m = self._buf, self.slices, len(win)
+        out = np.empty((m, self.width))
         out[:, sl["last"]] = buf[ends, sl["last"]]
-        win = buf[p0 - d + 1:p0 + (m - 1) * d + 1].reshape(m, d, self.width)     # interval k: win[k]
         for r in ("mean", "min", "max", "extreme"):
             if sl[r].stop > sl[r].start:
                 out[:, sl[r]] = _reduce(r, win[:, :, sl[r]])
@@ -268,33 +279,11 @@ class IntervalReducer:
             cols = sl[r]
             if cols.stop == cols.start:
                 continue
-            if d == 1:
+            if self.d == 1:
                 out[:, cols] = buf[ends, cols] if r == "lowpass" else np.abs(buf[ends, cols])
                 continue
-            _fir(buf, p0 - self.delay, cols, m, d, self.taps, r == "rms", out)
-        return self._t[ends].copy(), out
-
-    def _one(self, e: int, first: int) -> tuple[np.ndarray, np.ndarray]:
-        """One interval ending at sample e whose statistics cover samples first .. e."""
-        buf, sl = self._buf, self.slices
-        p, a = e - self._g0, first - self._g0
-        out = np.empty((1, self.width))
-        out[0, sl["last"]] = buf[p, sl["last"]]
-        seg = buf[a:p + 1][None, :, :]
-        for r in ("mean", "min", "max", "extreme"):
-            if sl[r].stop > sl[r].start:
-                out[:, sl[r]] = _reduce(r, seg[:, :, sl[r]])
-        for r in ("lowpass", "rms"):
-            cols = sl[r]
-            if cols.stop == cols.start:
-                continue
-            if self.d == 1:
-                out[0, cols] = buf[p, cols] if r == "lowpass" else np.abs(buf[p, cols])
-                continue
-            window = buf[p - self.delay:p + self.delay + 1, cols]
-            with np.errstate(invalid="ignore", over="ignore"):
-                out[0, cols] = self.taps @ window if r == "lowpass" else np.sqrt(np.maximum(self.taps @ np.square(window), 0.0))
-        return self._t[p:p + 1].copy(), out
+            _fir(buf, p0 - self.delay, cols, m, self.d, self.taps, r == "rms", out)
+        return out
 
 
 def _reduce(rule: str, win: np.ndarray) -> np.ndarray:
