@@ -191,7 +191,7 @@ class McapLogger:
         self.compression, self.compression_level = compression, compression_level
         self.threaded = bool(threaded)
         self.variables: list[tuple[str, str]] = []
-        self.groups: list[dict] = []          # per instance: name, fields, codec, columns, channels, reducer
+        self.groups: list[dict] = []          # per instance: name, fields, codec, columns, channels (one reducer for all: self.reducer)
         self.messages_written = 0             # messages handed to the writer
         self.messages_flushed = 0             # messages on disk at the last flush
         self.flushes = 0
@@ -739,7 +739,8 @@ class McapLogger:
         of each field, the Sample writer; one reducer for the fields of all instances (one
         buffer, one filter call per rule and block)."""
         d = self.interval_steps
-        rules_all, sources_all, self._field_columns, owner = [], [], [], []
+        rules_all, sources_all, self._field_columns = [], [], []
+        place = []            # each field of all groups': (its group, its index in the group)
         for j, g in enumerate(self.groups):
             g["fields"] = make_fields(g["rows"])
             g["codec"] = Codec(g["fields"])
@@ -749,11 +750,10 @@ class McapLogger:
             sources = [names.index(intervals.prefiltered_source(f.variable, logged)) if r == "lowpass" else k
                        for k, (f, r) in enumerate(zip(g["fields"], rules))]
             g["rules"], g["sources"] = rules, sources
-            g["first_field"] = len(rules_all)           # its fields' place among all groups' fields
-            sources_all += [g["first_field"] + k for k in sources]
+            sources_all += [len(rules_all) + k for k in sources]
             rules_all += rules
             self._field_columns += g["field_cols"]
-            owner += [j] * len(rules)
+            place += [(j, k) for k in range(len(rules))]
             if self.every_step:
                 g["step_t"], g["step_rows"], g["step_count"] = [], [], 0
             if "internal_declared" in g:
@@ -764,10 +764,9 @@ class McapLogger:
         self.reducer = reducer = intervals.IntervalReducer(rules_all, sources_all, d)
         for j, g in enumerate(self.groups):
             # column i of the reducer's output is field output_columns[i] of all groups' fields
-            local = [int(f) - g["first_field"] if owner[f] == j else None for f in reducer.output_columns]
+            local = [k if owner == j else None for owner, k in (place[f] for f in reducer.output_columns)]
             g["write_samples"] = g["codec"].sample_writer(local)
             g["position"] = {k: i for i, k in enumerate(local) if k is not None}   # field -> reduced column
-            g["reducer"] = reducer
 
     def _register(self, master) -> None:
         """Schemas and channels (writer thread): each channel's metadata says its rate, its filter

@@ -96,7 +96,7 @@ class McapFile:
         if name == "zstd":
             import zstandard
             compressor = zstandard.ZstdCompressor(level=level)
-            return lambda: _ChunkSink("zstd", compressor.compressobj())
+            return lambda: _ChunkSink("zstd", compressor.compressobj(), zstandard.COMPRESSOBJ_FLUSH_BLOCK)
         if name == "lz4":
             import lz4.frame
             return lambda: _ChunkSink("lz4", lz4.frame.LZ4FrameCompressor())
@@ -287,9 +287,10 @@ class _ChunkSink:
     """One chunk's records: their CRC and size, and their compressed bytes (a streaming
     compressor, or the records themselves for "none")."""
 
-    def __init__(self, compression: str, compressor):
+    def __init__(self, compression: str, compressor, flush_block=None):
         self.compression = compression
         self._compressor = compressor
+        self._flush_block = flush_block        # zstd's flush mode that ends a block, not the frame
         self._out: list[bytes] = []
         self.size = 0
         self.crc = 0
@@ -308,9 +309,8 @@ class _ChunkSink:
     def settle(self) -> None:
         """Compress what the compressor holds back (zstd keeps up to a block of 128 KB): then
         closing the chunk has only what came since."""
-        if self.compression == "zstd":
-            import zstandard
-            piece = self._compressor.flush(zstandard.COMPRESSOBJ_FLUSH_BLOCK)
+        if self._flush_block is not None:
+            piece = self._compressor.flush(self._flush_block)
             if piece:
                 self._out.append(piece)
 

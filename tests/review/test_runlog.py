@@ -256,7 +256,7 @@ def test_recover_keeps_everything_flushed_before_a_kill(tmp_path):
         # the interval channel's last flushed interval ends at most the filter's half length
         # (its look-ahead) before the flush
         t, _ = log.read_instance("gb", tier="interval")
-        lag_ns = logger.groups[0]["reducer"].delay * STEP_NS + logger.interval_steps * STEP_NS
+        lag_ns = logger.reducer.delay * STEP_NS + logger.interval_steps * STEP_NS
         assert 700 * STEP_NS - lag_ns <= t[-1] <= 900 * STEP_NS
 
 
