@@ -191,7 +191,7 @@ class McapLogger:
         self.compression, self.compression_level = compression, compression_level
         self.threaded = bool(threaded)
         self.variables: list[tuple[str, str]] = []
-        self.groups: list[dict] = []          # per instance: name, fields, codec, columns, channels (one reducer for all: self.reducer)
+        self.groups: list[dict] = []          # per instance: name, fields, codec, columns, channels
         self.messages_written = 0             # messages handed to the writer
         self.messages_flushed = 0             # messages on disk at the last flush
         self.flushes = 0
