@@ -41,6 +41,8 @@ files under extra/ (cosim/ssp_archive.py).  `fmu-gearbox run X.ssp` runs it; lib
 
 from __future__ import annotations
 
+import sys
+
 from pathlib import Path
 
 from ..errors import ParameterError
@@ -119,6 +121,8 @@ def run(args) -> int:
     # an .ssp holds the FMUs its system names (FMI 2.0 in systems/: libcosim runs FMI 2.0 only)
     archives = [_ssp(system, output_folder(base, "--out")) for system in args.ssp]
     print(f"binaries: {build.wrapper_note()}")
+    for note in build.failed_win64_checks():
+        print(f"warning: {note} (the FMU holds linux64 only)", file=sys.stderr)
     for fmu in built:
         # a build that fmpy's validation faults is removed and raises (package.build): what is
         # listed here passed it

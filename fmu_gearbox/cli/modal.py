@@ -64,6 +64,7 @@ from ..errors import ParameterError
 from ..physics.kinematics import RPM
 from ..physics.modal import modes, modes_json
 from ..physics.model import build_model
+from ..physics.params import MAX_RING_NODAL_DIAMETERS
 from .common import add_gearset_argument, finite_float, positive_int, print_json, print_table
 
 MAX_POINTS = 2001
@@ -400,6 +401,9 @@ def _check_ring_modes(args) -> None:
     if args.ring_modes is not None and args.ring_modes < 2:
         raise ParameterError(f"--ring-modes: the expansion needs nodal diameters up to at least 2 (the first "
                              f"bending modes), got {args.ring_modes}")
+    if args.ring_modes is not None and args.ring_modes > MAX_RING_NODAL_DIAMETERS:
+        raise ParameterError(f"--ring-modes: at most {MAX_RING_NODAL_DIAMETERS} nodal diameters (the gear-set "
+                             f"key nodal_diameters' bound), got {args.ring_modes}")
 
 
 def _ring_on_housing(rep: dict):

@@ -59,6 +59,14 @@ def wrapper_note() -> str:
     return _native_summary() if _NATIVE_BUILT else "no FMU built"
 
 
+def failed_win64_checks() -> list[str]:
+    """The notes of this process's builds whose win64 binary was built but failed its run under
+    wine (so left out): a sign of a miscompilation or a platform difference, not of a missing tool."""
+    from .package import FAILED_CHECK
+
+    return sorted({note for b in _NATIVE_BUILT for note in b.notes if FAILED_CHECK in note})
+
+
 def _native_summary() -> str:
     """'native FMUs (C, no Python inside): linux64 needs glibc >= 2.3; win64 in 14 of 14 (each ran
     under wine first)', with the reason where win64 was left out."""

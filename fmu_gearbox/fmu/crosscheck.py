@@ -6,9 +6,12 @@ The run: instantiate (resources given as a ``file:///Z:/...`` URI, so the Window
 exercised), initialize with every Real input set to ``start + 0.25 (k + 1)`` (k = its position;
 clipped into its bounds, so that the inputs are not all zero), ``STEPS`` steps of the FMU's default
 step, read every Real output.  The call statuses must be identical and each output must agree to
-``RELATIVE_TOLERANCE``: the same C code with the same flags, but another C library (glibc against
-the mingw/msvcrt runtime), whose transcendental functions may differ in the last bit, and the
-dynamics carry such differences on.  Measured: ShaftJunction 0, PlanetaryGearbox_peng2022_loop
+``RELATIVE_TOLERANCE`` of the largest |value| among the outputs of its unit (``_unit_scales``):
+the same C code with the same flags, but another C library (glibc against the mingw/msvcrt
+runtime), whose transcendental functions may differ in the last bit, and the dynamics carry such
+differences on.  (Against each output's own size, an output at round-off of zero failed a correct
+binary: hdbt450's 3-D elastic-ring FMU on a housing, an output of -9.5e-11 with its last digits
+2e-9 of itself apart.)  Measured: ShaftJunction 0, PlanetaryGearbox_peng2022_loop
 7.3e-12 at most over its 134 outputs; 1e-9 leaves a margin of 100 and still catches a real
 miscompilation or ABI mistake (a wrong value, not a last-bit one).
 
@@ -112,24 +115,49 @@ def run_host(command: list[str], library: Path, guid: str, resource_uri: str, st
         return _parse(proc.returncode, out.read(), err.read())
 
 
-def compare(linux: HostRun, windows: HostRun) -> tuple[bool, str]:
+def _unit_scales(linux: HostRun, variables) -> dict[int, float]:
+    """Each output's scale: the largest |value| linux64 gave among the outputs of its unit.  An
+    output that sits at round-off of zero (a tilt of a planar load, a balanced force) differs
+    between the C libraries in its leading digits; measured against its own size it would fail
+    a correct binary, against the size of its kind (every output in metres, in newtons) it shows
+    a real difference only.  Outputs without a unit are their own scale."""
+    if variables is None:
+        return {}
+    largest: dict[str, float] = {}
+    for vr, a in linux.outputs.items():
+        unit = variables[vr].unit
+        if unit:
+            largest[unit] = max(largest.get(unit, 0.0), abs(a))
+    return {vr: largest[variables[vr].unit] for vr in linux.outputs if variables[vr].unit}
+
+
+def compare(linux: HostRun, windows: HostRun, variables=None) -> tuple[bool, str]:
+    """Whether the two runs agree (the same call statuses, every output to RELATIVE_TOLERANCE of
+    its scale: _unit_scales), and a note.  ``variables``: the FMU's variables by value reference,
+    to name outputs and take their units (None: by value reference, each output its own scale)."""
     if windows.statuses != linux.statuses or windows.returncode != linux.returncode:
         return False, (f"the win64 binary's calls differ from linux64's under wine: win64 {windows.statuses} "
                        f"(exit {windows.returncode}), linux64 {linux.statuses} (exit {linux.returncode}); "
                        f"win64 output:\n{windows.text[-1500:]}")
+    scales = _unit_scales(linux, variables)
+
+    def name(vr: int) -> str:
+        return f"output {variables[vr].name} (value reference {vr})" if variables is not None else f"output {vr}"
+
     worst = 0.0
     for vr, a in linux.outputs.items():
         b = windows.outputs.get(vr)
         if b is None:
-            return False, f"the win64 binary gave no value for output {vr}"
-        scale = max(abs(a), abs(b))
+            return False, f"the win64 binary gave no value for {name(vr)}"
+        scale = max(abs(a), abs(b), scales.get(vr, 0.0))
         rel = abs(a - b) / scale if scale else 0.0
         if not rel <= RELATIVE_TOLERANCE:
-            return False, f"output {vr}: win64 {b!r} vs linux64 {a!r} (relative difference {rel:.2e})"
+            return False, (f"{name(vr)}: win64 {b!r} vs linux64 {a!r} (difference {rel:.2e} of the largest "
+                           f"|value| of its unit)")
         worst = max(worst, rel)
     n = len(linux.outputs)
     return True, (f"ran under wine: {STEPS} steps, {n} output{'s' * (n != 1)} equal to linux64's "
-                  f"(largest relative difference {worst:.1e})")
+                  f"(largest difference {worst:.1e} of its unit's largest |value|)")
 
 
 _HOSTS: dict[tuple[bool, int], Path] = {}
@@ -167,5 +195,5 @@ def win64_against_linux64(spec: FmuSpec, guid: str, linux_so: Path, win_dll: Pat
                            outputs, env=wine_environment())
     except subprocess.TimeoutExpired:
         return Check(False, f"wine did not finish the cross-check run in {WINE_TIMEOUT_S} s")
-    ok, note = compare(linux, windows)
+    ok, note = compare(linux, windows, spec.variables)
     return Check(ok, note)

@@ -69,6 +69,10 @@ FMI_VERSIONS = (2, 3)
 # fl_state.c, FMU state, knows no FMI type and is compiled alike for both).
 LAYER_OF = {2: ("fmi/fl_layer.c", "fmi/fl_state.c"), 3: ("fmi/fl_layer3.c", "fmi/fl_state.c")}
 # Where a platform's binary goes (FMI 2.0: section 2.3; FMI 3.0: platform tuples, section 2.5.1.1).
+# marks a win64 binary that was built and failed its run under wine (not a missing tool): `build`
+# warns about it on stderr
+FAILED_CHECK = "it failed its check: "
+
 BINARY_DIR = {2: {"linux64": "linux64", "win64": "win64"}, 3: {"linux64": "x86_64-linux", "win64": "x86_64-windows"}}
 LOG_CATEGORIES = (
     ("logEvents", "what the model reports as it runs (debug logging)"),
@@ -616,7 +620,7 @@ def build(spec: FmuSpec, out_dir: Path, fmi_version: int = 2, validate: bool = T
                 notes.append(f"{win.note}; {check.note}")
                 has_win64 = True
             else:
-                notes.append(f"win64 left out: {check.note}")
+                notes.append(f"win64 left out: {FAILED_CHECK}{check.note}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{spec.model_identifier}.fmu"

@@ -92,6 +92,7 @@ import numpy as np
 from ..errors import ParameterError, number_argument
 from .gearset import require_gearset
 from .modal import eigen_frequencies, group_degenerate
+from .params import MAX_RING_NODAL_DIAMETERS
 from .model import CENTRAL, LumpedModel, build_model, central_index, planet_index
 
 # A mode-shape component below this fraction of the largest one counts as zero.
@@ -440,8 +441,9 @@ def elastic_ring_data(gs, nodal_diameters: int | None = None) -> ElasticRingData
             first = math.radians(a0)
         angles = tuple(first + 2 * math.pi * j / s for j in range(s))
     n_max = int(t["nodal_diameters"]) if nodal_diameters is None else nodal_diameters
-    if not (isinstance(n_max, int) and not isinstance(n_max, bool) and n_max >= 2):
-        raise ParameterError(f"nodal_diameters: must be an integer >= 2, got {n_max!r}")
+    if not (isinstance(n_max, int) and not isinstance(n_max, bool) and 2 <= n_max <= MAX_RING_NODAL_DIAMETERS):
+        raise ParameterError(f"nodal_diameters: must be an integer from 2 to {MAX_RING_NODAL_DIAMETERS}, "
+                             f"got {n_max!r}")
     c_rad = float(t["support_radial_damping_N_s_per_m"]) if s else 0.0
     c_tan = float(t["support_tangential_damping_N_s_per_m"]) if s else 0.0
     return ElasticRingData(section, r_w, s, float(k_rad), float(k_tan), angles, n_max, tuple(derived), c_rad, c_tan)

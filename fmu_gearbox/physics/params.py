@@ -150,6 +150,10 @@ def _member_section(member: str) -> Section:
 MEMBER_SECTIONS = {m: _member_section(m) for m in MEMBERS}
 
 
+# the elastic ring's expansion: beyond this the coupled model's eigenproblem takes minutes and the
+# modes are far above any mesh harmonic (the gear-set key and `modal --ring-modes` share it)
+MAX_RING_NODAL_DIAMETERS = 400
+
 STIFFNESS_MODELS = ("constant", "rectangular", "trapezoidal", "fourier", "table")
 
 
@@ -377,7 +381,7 @@ ELASTIC_RING_SECTION = Section("elastic_ring", (
     Field("support_angle_deg", FLOAT, "deg", "Position of the first support in the carrier frame (default: "
           "half a support pitch after the first planet)", default=None, minimum=-360.0, maximum=360.0),
     Field("nodal_diameters", INT, "-", "Highest nodal diameter n of the ring's free modes kept in the modal "
-          "expansion (the convergence option)", default=32, minimum=2, maximum=400),
+          "expansion (the convergence option)", default=32, minimum=2, maximum=MAX_RING_NODAL_DIAMETERS),
     *ELASTIC_RING_OUT_OF_PLANE_FIELDS,
 ), "Elastic ring only (`[ring] model = \"elastic\"`): read by `fmu-gearbox modal --elastic-ring` and the "
    "planar time-domain model (Simulator, `simulate`; modal damping and mode cut-off are SimulationOptions); "
@@ -409,6 +413,8 @@ def resolve_source(source: str | os.PathLike) -> tuple[Path, str]:
     path = Path(source)
     if path.is_file():
         return path, str(source)
+    if path.is_dir():
+        raise ParameterError(f"{source}: is a folder; give a gear-set file (TOML) or a preset name")
     name = str(source)
     preset = PRESET_DIR / f"{name}.toml"
     if preset.is_file():
@@ -422,7 +428,12 @@ def read_toml(path: Path, label: str) -> dict[str, Any]:
     try:
         with open(path, "rb") as fh:
             # "utf-8-sig": a UTF-8 byte-order mark (some Windows editors write one) is not TOML
-            return tomllib.loads(fh.read().decode("utf-8-sig"))
+            text = fh.read().decode("utf-8-sig")
+        if not text.strip():
+            # one line for the cause, not one per required key the empty table lacks
+            raise ParameterError(f"{label}: the file is empty (a gear-set file is TOML text: "
+                                 f"see docs/gearsets.md)")
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{label}: not valid TOML: {exc}") from None
     except UnicodeDecodeError as exc:

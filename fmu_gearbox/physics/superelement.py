@@ -199,6 +199,8 @@ def _check_ring_bolts(rows, n: int, seats: dict, used: dict, source: str) -> Non
 def load_superelement(path: str | os.PathLike) -> SuperElement:
     """Read a super-element file (module docstring); ParameterError naming the file and the array."""
     path = os.fspath(path)
+    if os.path.isdir(path):
+        raise ParameterError(f"{path}: is a folder; give a super-element file (.npz)")
     if not os.path.isfile(path):
         raise ParameterError(f"{path}: no such super-element file")
     # an .npz is a zip archive; anything else (a text file, a lone .npy array) would get numpy's
