@@ -1,0 +1,648 @@
+r"""Readable numpy twin of the compiled 3-D evaluation (issue 22; docs/three-d-dynamics.md).
+
+The planar twin (:mod:`.reference`) holds the planar kernel to its equations; this module does the same
+for the 3-D model, written from the derivation in docs/three-d-dynamics.md ("Equations", "The nonlinear
+remainder", "Inertia and rotor terms", "Energy", "The work of a moving housing") on the data the C model
+reads: the planar arrays (``KernelData``: P, C, PL, KT, ET, MODE) and the ``three_d.*`` lines of the
+gear-set text (:func:`three_d_data`).  Loops over planets, flanks and bodies: it is meant to be read, not
+to be fast.
+
+Coordinates (6 (N + 3)): the planar 3 (N + 3) first (layout.py), then z, theta_1, theta_2 of every body
+(carrier, ring, sun, planet 1 .. N), body b's at ``nqp + 3 b``.  Central members tilt about the
+carrier-frame x, y axes, planets about their radial and tangential axes.
+
+What is in it:
+
+* every flank (sun and ring mesh, flank A and the back flank B) compresses by the planar compression plus
+  the out-of-plane row, c = delta_planar + s . q_oop (+ the runout's tilt), and carries the planar flank
+  law (backlash, contact loss, the stiffness tables, damping, a contact never pulls); its force F loads
+  the out-of-plane coordinates with -F s;
+* a flank in contact carries the tilting spring k_tilt k(t) / k_mean on its face tilt
+  theta_w = w . (theta_gear - theta_planet) (+ a lead slope, + the runout) and its damper
+  c_m k_tilt / k_mean; a double helix adds its half-difference spring k(t) (d . q) with the flank's
+  damper; the centre of stiffness is in the rows;
+* the supports: the planar radial bearing at the mass centre (housing axes, clearance), or, with
+  ``station_clearance_um``, the radial bearing at the two stations with their own dead zones; the
+  linear remainder K_b3d - K_b(planar) (axial, tilting, station coupling) with its damping; the axial
+  springs with play; tilted pins' preload; the planar law of rolling-element planet bearings;
+* axial and tilt equations in the carrier frame: the full rigid-frame fictitious acceleration
+  a0 + w' x r + w x (w x r) + 2 w x v at r = (x, y, z_G + z), and the rotor equations with the
+  gyroscopic, centripetal-softening, spin-acceleration and housing-rate terms;
+* the records: flank forces and deflections, planet bearing forces, shaft torques, the energies and
+  powers (with the 3-D terms), and the 3-D outputs (axial mesh forces, tilting moments, face-load
+  factors, station forces, axial support forces).
+
+What is not (refused by :func:`three_d_data`, naming the line): face slices, sliced rolling-element
+bearings, misaligned bores, the elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
+waves (gm_evaluate_sampled) are not twinned either: this evaluates at the tables (an RK4 row, or any
+smooth wave).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import ParameterError
+from . import layout as L
+from .reference import TWO_PI, _clearance, _lookup, _radial_bearing, has_base_motion
+
+MESHES = ("sun", "ring")
+FLANKS = ("A", "B")
+
+# lines of the gear-set text the twin does not take (key -> why)
+_REFUSED = {
+    "three_d.face_slices": "face-sliced meshes (gm_kernel.c x3_slices)",
+    "three_d.roller_slices": "sliced rolling-element planet bearings (x3_roller_bearing)",
+    "three_d.bore_misalignment": "misaligned bores (x3_bore)",
+    "elastic_ring.on": "the elastic ring",
+    "housing.on": "the flexible housing",
+}
+
+
+@dataclass
+class ThreeDData:
+    """The 3-D model's coefficients as the C model reads them (gm_model.h gm_three_d), as arrays."""
+
+    n: int                    # planets
+    mesh_rows: np.ndarray     # (N, 2 meshes, 2 flanks, 6): compression per gear z, th1, th2, planet z, th1, th2
+    tilt_rows: np.ndarray     # (N, 2, 2, 6): face tilt theta_w per the same coordinates
+    dh_rows: np.ndarray       # (N, 2, 2, 6): a double helix's half-difference row (zeros: one helix)
+    tilt_stiffness: np.ndarray   # (2,) k_tilt at the mean mesh stiffness [N m/rad], sun and ring mesh
+    face_tilt_stiffness: np.ndarray   # (2,) the whole face's, for K_H-beta [N m/rad]
+    face_width: np.ndarray    # (2,) [m]
+    k_mean: np.ndarray        # (2,) mean mesh stiffness [N/m] (mesh.*.stiffness_N_per_m)
+    bodies: np.ndarray        # (N + 3, 4): axial mass [kg], diametral and polar inertia [kg m^2], z_G [m]
+    K: np.ndarray             # (nq, nq) the supports' linear remainder [N/m ...], symmetric
+    C: np.ndarray             # (nq, nq) its damping
+    stations: np.ndarray      # (N + 3, 7): share of A, radial k x, y, c x, y, axial k, c
+    station_rows: np.ndarray  # (N + 3, 5, 4, 2): (q index, coefficient) pairs of A x, A y, B x, B y, axial
+    tilt_offset: np.ndarray   # (N, 2, 2) constant face slope [rad] (lead error)
+    axial_gap: np.ndarray     # (N + 3,) axial play [m] (0: the spring is in the remainder)
+    wobble: np.ndarray        # (N + 3, 2) axial runout: angle [rad], phase [rad]
+    station_gap: np.ndarray   # (N + 3, 2) radial clearance at A, B [m]; < 0: the bearing at the mass centre
+    preload: np.ndarray       # (nq,) tilted pins' constant support load [N, N m]
+    station_offset: np.ndarray   # (N + 3, 4) tilted pins' station offsets [m]
+
+    @property
+    def nqp(self) -> int:
+        return 3 * (self.n + 3)
+
+    def oop(self, b: int) -> int:
+        """Index of body b's z in q (theta_1, theta_2 follow)."""
+        return self.nqp + 3 * b
+
+
+def three_d_data(text: str) -> ThreeDData:
+    """The 3-D coefficients of a gear-set text (cdata.gearset_text(gs, three_d=True)): the lines the C
+    model parses (gm_data.c), read here independently.  Refuses (ParameterError naming the line) what the
+    twin does not take."""
+    lines = {}
+    for raw in text.splitlines():
+        words = raw.split()
+        if words and not words[0].startswith("#"):
+            lines[words[0]] = words[1:]
+    refused = [f"reference_3d: `{key}`: {why} is not in the numpy twin" for key, why in _REFUSED.items()
+               if key in lines and any(w not in ("0", "0.0") for w in lines[key])]
+    if "three_d.on" not in lines:
+        refused.append("reference_3d: the gear-set text has no `three_d.on` line (a planar model: use reference.py)")
+    if refused:
+        raise ParameterError(refused)
+
+    def values(key, default=None):
+        if key not in lines:
+            return None if default is None else np.asarray(default, dtype=float)
+        return np.array([float(w) for w in lines[key]])
+
+    n = int(values("planets")[0])
+    nb, nq = n + 3, 6 * (n + 3)
+    K, C = np.zeros((nq, nq)), np.zeros((nq, nq))
+    for idx, k, c in zip(values("three_d.support_index", []), values("three_d.support_stiffness", []),
+                         values("three_d.support_damping", [])):
+        i, j = divmod(int(idx), nq)
+        K[i, j] = K[j, i] = k     # the text holds the upper triangle
+        C[i, j] = C[j, i] = c
+    tilt = values("three_d.tilt_stiffness_Nm_per_rad")
+    dh = values("three_d.dh_rows") if "three_d.double_helical" in lines and lines["three_d.double_helical"][0] != "0" \
+        else np.zeros(n * 24)
+    wob = values("three_d.axial_runout", np.zeros(2 * nb))
+    return ThreeDData(
+        n=n,
+        mesh_rows=values("three_d.mesh_rows").reshape(n, 2, 2, 6),
+        tilt_rows=values("three_d.tilt_rows").reshape(n, 2, 2, 6),
+        dh_rows=dh.reshape(n, 2, 2, 6),
+        tilt_stiffness=tilt,
+        face_tilt_stiffness=values("three_d.face_tilt_stiffness_Nm_per_rad", tilt),
+        face_width=values("three_d.face_width_m"),
+        k_mean=np.array([values("mesh.sun_planet.stiffness_N_per_m")[0], values("mesh.ring_planet.stiffness_N_per_m")[0]]),
+        bodies=values("three_d.bodies").reshape(nb, 4),
+        K=K, C=C,
+        stations=values("three_d.stations").reshape(nb, 7),
+        station_rows=values("three_d.station_rows").reshape(nb, 5, 4, 2),
+        tilt_offset=values("three_d.tilt_offset_rad", np.zeros(4 * n)).reshape(n, 2, 2),
+        axial_gap=values("three_d.axial_gap_m", np.zeros(nb)),
+        wobble=wob.reshape(nb, 2),
+        station_gap=values("three_d.station_gap_m", -np.ones(2 * nb)).reshape(nb, 2),
+        preload=values("three_d.preload_N", np.zeros(nq)),
+        station_offset=values("three_d.station_offset_m", np.zeros(4 * nb)).reshape(nb, 4),
+    )
+
+
+def _row_dot(pairs, x):
+    """A station row ((index, coefficient) pairs, index < 0: none) applied to x."""
+    return sum(c * x[int(i)] for i, c in pairs if i >= 0)
+
+
+def _row_add(pairs, force, f):
+    for i, c in pairs:
+        if i >= 0:
+            f[int(i)] += force * c
+
+
+def _frame_acceleration(r, u, a0, om, om_dot):
+    """a0 + om' x r + om x (om x r) + 2 om x u: what a point at r moving at u in a frame of angular
+    velocity om (acceleration om_dot) has of inertial acceleration besides its own, frame axes."""
+    return a0 + np.cross(om_dot, r) + np.cross(om, np.cross(om, r)) + 2.0 * np.cross(om, u)
+
+
+def _face_load_factor(c, th, kt, k, b):
+    """K_H-beta of a flank at compression c [m] and face tilt th [rad]: the load along the face is
+    (k / b) max(0, c + g s), s in [-b/2, b/2], with g = 12 kt th / (k b^2) (the slope whose linear load has
+    the tilting moment kt th).  Full contact: peak / mean = 1 + |g| b / (2 c); partial contact: the flank's
+    force k c as a triangle of slope k |g| / b, peak / mean = sqrt(2 |g| b / c).  0: open."""
+    if not (c > 0.0 and b > 0.0 and k > 0.0):
+        return 0.0
+    g = abs(12.0 * kt * th / (k * b * b))
+    if g * b / 2.0 <= c:
+        return 1.0 + g * b / (2.0 * c)
+    return math.sqrt(2.0 * g * b / c)
+
+
+def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
+    """Accelerations and recorded values of the 3-D model at one state (q, v: 6 (N + 3) each, tref: the
+    three reference angles, U: the inputs, layout.U_*).  ``data``: the planar arrays (KernelData);
+    ``d3``: :func:`three_d_data` of the same model's gear-set text.
+
+    Returns ``(a, rec)``: ``a`` like q; ``rec`` a dict with the planar twin's keys (flank forces and
+    deflections, planet bearing forces, shaft torques, energies and powers) and the 3-D outputs
+    ``axial_mesh_force`` (N, 2: on the planet, sun and ring mesh [N]), ``tilting_moment`` (N, 2 [N m]),
+    ``face_load_factor`` (N, 2), ``station_force`` (N + 3, 2: A, B [N]), ``axial_support_force`` (N + 3).
+
+    ``as_kernel``: reproduce the compiled kernel's two departures from the derivation (both found with
+    this twin by the power balance, docs/three-d-dynamics.md "The numpy twin of the 3-D evaluation"): the
+    carrier's equation takes the moment (q_c - q_r) x F of a carrier bearing in the ring (seed 000's
+    topology), which the Lagrange equation of theta_c does not have (that bearing's law lives in housing
+    axes: its potential's d/d theta_c and its damper's d/d theta_c' cancel the moment), and the record's
+    external power leaves out the frame's moment of the central members' station bearings
+    (station_clearance_um), which the remainder's translation-tilt coupling has.  False (default): the
+    derivation's."""
+    P, Cm, PL, KT, ET, MODE = data.P, data.C, data.PL, data.KT, data.ET, data.MODE
+    n, nb = d3.n, d3.n + 3
+    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    a = np.zeros_like(q)
+    f3 = np.zeros_like(q)     # the 3-D terms' generalised forces on every coordinate
+    pe = pd = p_ext = 0.0
+
+    # --- the frame: carrier axes, turning at om = Omega_housing + w_c z --------------------------------
+    th_c, w_c = q[2], v[2]
+    cs, sn = math.cos(th_c), math.sin(th_c)
+
+    def to_carrier(vec):
+        return np.array([cs * vec[0] + sn * vec[1], -sn * vec[0] + cs * vec[1], vec[2]])
+
+    g = to_carrier(U[L.U_GRAVITY:L.U_GRAVITY + 3])
+    a0 = to_carrier(U[L.U_ACCEL:L.U_ACCEL + 3])
+    Om = to_carrier(U[L.U_OMEGA:L.U_OMEGA + 3])              # the housing's rate, carrier axes
+    Om_dot = to_carrier(U[L.U_OMEGA_DOT:L.U_OMEGA_DOT + 3])  # its rate of change (housing axes turned)
+    om = Om + np.array([0.0, 0.0, w_c])
+
+    def om_dot_of(acc_c):
+        """The frame's angular acceleration in carrier axes: Omega' + w_c' z + w_c Omega x z (the
+        transverse components seen turning back at w_c)."""
+        return Om_dot + np.array([0.0, 0.0, acc_c]) + w_c * np.cross(Om, [0.0, 0.0, 1.0])
+
+    def planet_axes(vec, k):
+        c, s = PL[k, L.L_COS], PL[k, L.L_SIN]
+        return np.array([c * vec[0] + s * vec[1], -s * vec[0] + c * vec[1], vec[2]])
+
+    # --- the supports' linear remainder, axial play, tilted pins' preload ------------------------------
+    f3 -= d3.K @ q + d3.C @ v
+    pe += 0.5 * q @ d3.K @ q
+    pd += v @ d3.C @ v
+    axial_force = np.zeros(nb)
+    for b in range(nb):
+        gap = d3.axial_gap[b]
+        if gap <= 0.0:
+            continue   # no play: the axial spring is in the remainder
+        rows = d3.station_rows[b, 4]
+        dz, dzv = _row_dot(rows, q), _row_dot(rows, v)
+        pen = dz - gap if dz > gap else (dz + gap if dz < -gap else 0.0)
+        fa = 0.0
+        if pen != 0.0:
+            k_ax, c_ax = d3.stations[b, 5], d3.stations[b, 6]
+            fa = -(k_ax * pen + c_ax * dzv)
+            pe += 0.5 * k_ax * pen * pen
+            pd += c_ax * dzv * dzv
+            _row_add(rows, fa, f3)
+        axial_force[b] = fa
+    f3 += d3.preload
+    pe -= d3.preload @ q
+    # the frame's moment (docs "Energy"): the central members' remainder and preload loads in the plane do
+    # work f . (w_c z x r) on the housing-frame kinetic energy that the carrier's equation does not take
+    for j in range(3):
+        p_ext += w_c * (f3[3 * j + 1] * q[3 * j] - f3[3 * j] * q[3 * j + 1])
+
+    # --- meshes ------------------------------------------------------------------------------------------
+    phi_rel = q[2:9:3] - th_c         # carrier, ring, sun angles from the carrier
+    phiv_rel = v[2:9:3] - w_c
+    rbs, rbr, rbp, rc = P[L.P_RBS], P[L.P_RBR], P[L.P_RBP], P[L.P_RC]
+    sa = {"sun": P[L.P_SA_S], "ring": P[L.P_SA_R]}
+    ca = {"sun": P[L.P_CA_S], "ring": P[L.P_CA_R]}
+    gear_of = {"sun": L.SUN, "ring": L.RING}
+    r_base = {"sun": rbs, "ring": rbr}
+    clock = {"sun": P[L.P_ZS] * phi_rel[L.SUN] / TWO_PI, "ring": -P[L.P_ZR] * phi_rel[L.RING] / TWO_PI}
+    offsets = {("sun", "A"): P[L.P_BA_S], ("sun", "B"): P[L.P_B_S], ("ring", "A"): P[L.P_BA_R], ("ring", "B"): P[L.P_B_R]}
+    damping = {"sun": P[L.P_CM_S], "ring": P[L.P_CM_R]}
+    always = P[L.P_ALWAYS] > 0.0
+    loaded = "B" if P[L.P_LOADED_B] > 0.0 else "A"
+
+    def runout(j):
+        """The toothing's runout offset of central member j, carrier axes."""
+        if j == L.CARRIER:
+            return np.zeros(2)
+        ang = phi_rel[j] + Cm[j, L.C_RUN_PH]
+        return Cm[j, L.C_RUN] * np.array([math.cos(ang), math.sin(ang)])
+
+    def wobble_tilt(b):
+        """Axial runout: the toothing's tilt (theta_1, theta_2) about an axis turning with body b."""
+        gamma, phase = d3.wobble[b]
+        if gamma == 0.0:
+            return np.zeros(2)
+        ang = (q[3 * b + 2] - th_c) if b < 3 else q[L.planet_dof(b - 3) + 2]
+        return gamma * np.array([math.cos(ang + phase), math.sin(ang + phase)])
+
+    f_gear = {L.SUN: np.zeros(2), L.RING: np.zeros(2)}    # internal in-plane forces on sun, ring (carrier axes)
+    q_gear = {L.SUN: 0.0, L.RING: 0.0}                    # their torques
+    keys = {("sun", "A"): "f_sun", ("sun", "B"): "f_sun_back", ("ring", "A"): "f_ring", ("ring", "B"): "f_ring_back"}
+    dkeys = {("sun", "A"): "delta_sun", ("sun", "B"): "delta_sun_b", ("ring", "A"): "delta_ring",
+             ("ring", "B"): "delta_ring_b"}
+    rec = {key: np.zeros(n) for key in list(keys.values()) + list(dkeys.values())}
+    axial_mesh, tilt_moment, khb = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+    planet_force = np.zeros((n, 3))   # the planets' in-plane internal loads: f_r, f_t, spin torque
+    for k in range(n):
+        i0 = L.planet_dof(k)
+        zeta, eta, phi = q[i0:i0 + 3]
+        zv, ev, phv = v[i0:i0 + 3]
+        ang_p = phi + PL[k, L.L_RUN_PH]
+        rz, re = zeta + PL[k, L.L_RUN] * math.cos(ang_p), eta + PL[k, L.L_RUN] * math.sin(ang_p)
+        for mi, mesh in enumerate(MESHES):
+            j = gear_of[mesh]
+            s_, c_ = sa[mesh], ca[mesh]
+            sign_r = 1.0 if mesh == "sun" else -1.0      # sun: +r_bp phi, ring: -r_bp phi (layout.py)
+            sign_z = -1.0 if mesh == "sun" else 1.0      # flank A's zeta coefficient is -/+ sin(alpha)
+            xy = runout(j) + q[3 * j:3 * j + 2]
+            xyv = v[3 * j:3 * j + 2]
+            # the static TE on the drive flank's clock (both flanks: the same tooth pair's error)
+            te = _lookup(ET[L.E_SUN if mesh == "sun" else L.E_RING],
+                         clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR])
+            gat, pat = d3.oop(j), d3.oop(3 + k)
+            x_oop = np.concatenate([q[gat:gat + 3], q[pat:pat + 3]])
+            v_oop = np.concatenate([v[gat:gat + 3], v[pat:pat + 3]])
+            wob = np.array([0.0, *wobble_tilt(j), 0.0, *wobble_tilt(3 + k)])
+            for fi, fl in enumerate(FLANKS):
+                if fl == "A":
+                    # compression gradient: gear x, y; gear rotation (from the carrier); zeta, eta, phi
+                    line = PL[k, [L.L_ES_X, L.L_ES_Y]] if mesh == "sun" else PL[k, [L.L_ER_X, L.L_ER_Y]]
+                    grad = np.array([line[0], line[1], r_base[mesh], sign_z * s_, -c_, sign_r * rbp])
+                    table = L.K_SUN if mesh == "sun" else L.K_RING
+                    gcol, scale, te_sign = (L.L_GS if mesh == "sun" else L.L_GR), 1.0, -1.0
+                else:   # the back flank: its compression is -(delta_B + b), delta_B the mirrored line's
+                    line = PL[k, [L.L_ESB_X, L.L_ESB_Y]] if mesh == "sun" else PL[k, [L.L_ERB_X, L.L_ERB_Y]]
+                    grad = -np.array([line[0], line[1], r_base[mesh], -sign_z * s_, -c_, sign_r * rbp])
+                    table = L.K_SUN_BACK if mesh == "sun" else L.K_RING_BACK
+                    gcol = L.L_GSB if mesh == "sun" else L.L_GRB
+                    scale = P[L.P_KB_S] if mesh == "sun" else P[L.P_KB_R]
+                    te_sign = 1.0
+                off = offsets[(mesh, fl)]
+                row, trow, drow = d3.mesh_rows[k, mi, fi], d3.tilt_rows[k, mi, fi], d3.dh_rows[k, mi, fi]
+                coords = np.array([xy[0], xy[1], phi_rel[j], rz, re, phi])
+                rates = np.array([xyv[0], xyv[1], phiv_rel[j], zv, ev, phv])
+                comp = grad @ coords + te_sign * te - off + row @ (x_oop + wob)
+                rate = grad @ rates + row @ v_oop
+                rec[dkeys[(mesh, fl)]][k] = comp + off if fl == "A" else -(comp + off)
+                th = trow @ (x_oop + wob) + d3.tilt_offset[k, mi, fi]   # the face tilt (lead slope, runout)
+                if fl == loaded:
+                    khb[k, mi] = _face_load_factor(comp, th, d3.face_tilt_stiffness[mi], d3.k_mean[mi],
+                                                   d3.face_width[mi])
+                if off < 0.0 or not (comp > 0.0 or always):
+                    continue   # no such flank, or open
+                kf = scale * _lookup(KT[table], clock[mesh] - PL[k, gcol])
+                cm = damping[mesh]
+                F = kf * comp + cm * rate
+                if F < 0.0 and not always:
+                    F = 0.0    # a contact cannot pull
+                pe += 0.5 * kf * comp * comp
+                pd += (F - kf * comp) * rate
+                rec[keys[(mesh, fl)]][k] = F
+                # the planar loads -F grad: gear translation and torque, planet f_r, f_t, spin torque
+                f_gear[j] -= F * grad[:2]
+                q_gear[j] -= F * grad[2]
+                planet_force[k] -= F * grad[3:]
+                # out of the plane: -F s, the axial mesh force on the planet among them
+                f_oop = -F * row
+                # the tilting spring and damper (follow the flank's stiffness wave, only in contact)
+                kt = d3.tilt_stiffness[mi] * kf / d3.k_mean[mi]
+                ct = cm * d3.tilt_stiffness[mi] / d3.k_mean[mi]
+                thv = trow @ v_oop
+                M = kt * th + ct * thv
+                f_oop -= M * trow
+                pe += 0.5 * kt * th * th
+                pd += ct * thv * thv
+                tilt_moment[k, mi] += M
+                # a double helix: the halves' half-difference spring with the flank's stiffness and damper
+                dq, dv = drow @ x_oop, drow @ v_oop
+                fd = kf * dq + cm * dv
+                f_oop -= fd * drow
+                pe += 0.5 * kf * dq * dq
+                pd += cm * dv * dv
+                axial_mesh[k, mi] += -F * row[3] - fd * drow[3]   # on the planet's z
+                f3[gat:gat + 3] += f_oop[:3]
+                f3[pat:pat + 3] += f_oop[3:]
+
+    # --- planet bearings (carrier pin <-> planet, planet axes) -----------------------------------------
+    station_force = np.zeros((nb, 2))
+    x_c, v_c = q[0:2], v[0:2]
+    f_carrier = np.zeros(2)
+    bearing = np.zeros((n, 2))   # the bearing's force on the planet (radial, tangential)
+    for k in range(n):
+        i0 = L.planet_dof(k)
+        cp, sp = PL[k, L.L_COS], PL[k, L.L_SIN]
+        rel = np.array([q[i0] - (x_c[0] * cp + x_c[1] * sp) - PL[k, L.L_PIN_R],
+                        q[i0 + 1] - (-x_c[0] * sp + x_c[1] * cp) - PL[k, L.L_PIN_T]])
+        relv = np.array([v[i0] - (v_c[0] * cp + v_c[1] * sp), v[i0 + 1] - (-v_c[0] * sp + v_c[1] * cp)])
+        if d3.station_gap[3 + k, 0] >= 0.0:   # at the stations (refused with rollers: three_d.py)
+            fb, e, p, _ = _station_bearing(d3, 3 + k, rel, relv, q, v, f3, station_force)
+        else:   # at the mass centre: the rollers' or the linear law, the stations' outputs from its force
+            if P[L.P_NROLL] > 0:
+                fb, e, p = _rollers(P, rel, relv, q[i0 + 2])
+            else:
+                pen_r, pen_t, on = _clearance(rel[0], rel[1], P[L.P_GAP_P])
+                fb = -np.array([P[L.P_KPR] * pen_r + P[L.P_CPR] * relv[0],
+                                P[L.P_KPT] * pen_t + P[L.P_CPT] * relv[1]]) if on else np.zeros(2)
+                e = 0.5 * (P[L.P_KPR] * pen_r ** 2 + P[L.P_KPT] * pen_t ** 2)
+                p = P[L.P_CPR] * relv[0] ** 2 + P[L.P_CPT] * relv[1] ** 2 if on else 0.0
+            station_force[3 + k] = _station_outputs(d3, 3 + k, fb, q, v)
+        pe += e
+        pd += p
+        bearing[k] = fb
+        planet_force[k, :2] += fb + f3[i0:i0 + 2]   # with the pin's remainder (the tilts' station coupling)
+        f_carrier -= np.array([fb[0] * cp - fb[1] * sp, fb[0] * sp + fb[1] * cp])
+
+    # --- seed 000's topology: the carrier bearing between carrier and ring ------------------------------
+    # Its law is in housing axes (stiffness, clearance, the damper on the housing-frame relative rate), so
+    # its potential depends on theta_c and its damper on theta_c': in the Lagrange equation of theta_c
+    # those derivatives cancel the moment p x f it would take as an internal force (as a housing bearing's
+    # do), so it loads the two members and not the carrier's equation.  as_kernel: the kernel's form, in it.
+    cb_ring = P[L.P_CB_RING] > 0.0
+    f_cb = np.zeros(2)
+    if cb_ring:
+        fb, e, p = _radial_bearing(Cm[L.CARRIER], q[0:2] - q[3:5], v[0:2] - v[3:5], cs, sn, w_c)
+        pe += e
+        pd += p
+        station_force[L.CARRIER] = _station_outputs(d3, L.CARRIER, fb, q, v)
+        if as_kernel:
+            f_carrier = f_carrier + fb
+            f_gear[L.RING] = f_gear[L.RING] - fb
+        else:
+            f_cb = fb
+
+    # --- the carrier's equation takes the internal loads' moment (reference.py, docs/dynamics.md) -------
+    def cross(p_, f_):
+        return p_[0] * f_[1] - p_[1] * f_[0]
+
+    m_int = -(q_gear[L.SUN] + q_gear[L.RING] + np.sum(planet_force[:, 2])
+              + cross(q[6:8], f_gear[L.SUN]) + cross(q[3:5], f_gear[L.RING]) + cross(q[0:2], f_carrier)
+              + sum((rc + q[L.planet_dof(k)]) * planet_force[k, 1] - q[L.planet_dof(k) + 1] * planet_force[k, 0]
+                    for k in range(n)))
+
+    # --- central members: housing bearings, shafts, gravity, unbalance ----------------------------------
+    f_int = {L.CARRIER: f_carrier + f_cb, L.RING: f_gear[L.RING] - f_cb, L.SUN: f_gear[L.SUN]}
+    shaft = np.zeros(3)
+    f_tot = {}
+    for j in range(3):
+        if cb_ring and j == L.CARRIER:
+            fb = np.zeros(2)
+        elif d3.station_gap[j, 0] >= 0.0:
+            # at the stations; the in-plane rates the housing frame's (as the planar bearing's)
+            rate = np.array([v[3 * j] - w_c * q[3 * j + 1], v[3 * j + 1] + w_c * q[3 * j]])
+            fb, e, p, spring = _station_bearing(d3, j, q[3 * j:3 * j + 2], rate, q, v, f3, station_force)
+            pe += e
+            pd += p
+            if not as_kernel:   # the frame's moment of its spring force (as the remainder's, above)
+                p_ext += w_c * (spring[1] * q[3 * j] - spring[0] * q[3 * j + 1])
+        else:
+            fb, e, p = _radial_bearing(Cm[j], q[3 * j:3 * j + 2], v[3 * j:3 * j + 2], cs, sn, w_c)
+            pe += e
+            pd += p
+            station_force[j] = _station_outputs(d3, j, fb, q, v)
+        w_abs = v[3 * j + 2] + Om[2]
+        ang = phi_rel[j] + Cm[j, L.C_UNB_PH]
+        f_unb = Cm[j, L.C_M] * Cm[j, L.C_UNB] * w_abs ** 2 * np.array([math.cos(ang), math.sin(ang)])
+        f_tot[j] = f_int[j] + fb + Cm[j, L.C_M] * g[:2] + f_unb + f3[3 * j:3 * j + 2]
+        if MODE[j] == L.MODE_COUPLED:
+            twist, slip = tref[j] - q[3 * j + 2], U[L.U_SPEED + j] - v[3 * j + 2]
+            shaft[j] = Cm[j, L.C_KT] * twist + Cm[j, L.C_CT] * slip
+            pe += 0.5 * Cm[j, L.C_KT] * twist ** 2
+            pd += Cm[j, L.C_CT] * slip ** 2
+            p_ext += shaft[j] * U[L.U_SPEED + j]
+        elif MODE[j] == L.MODE_TORQUE:
+            shaft[j] = U[L.U_TORQUE + j]
+            p_ext += shaft[j] * v[3 * j + 2]
+    # the axial support forces of springs without play (with play: above)
+    for b in range(nb):
+        if d3.axial_gap[b] <= 0.0:
+            rows = d3.station_rows[b, 4]
+            axial_force[b] = -(d3.stations[b, 5] * _row_dot(rows, q) + d3.stations[b, 6] * _row_dot(rows, v))
+
+    # --- spins ---------------------------------------------------------------------------------------------
+    acc_c = (shaft[L.CARRIER] + m_int) / Cm[L.CARRIER, L.C_I] - Om_dot[2]
+    a[2] = acc_c
+    a[5] = (q_gear[L.RING] + shaft[L.RING]) / Cm[L.RING, L.C_I] - Om_dot[2]
+    a[8] = (q_gear[L.SUN] + shaft[L.SUN]) / Cm[L.SUN, L.C_I] - Om_dot[2]
+    for k in range(n):
+        a[L.planet_dof(k) + 2] = planet_force[k, 2] / P[L.P_IP] - acc_c - Om_dot[2]
+    om_dot = om_dot_of(acc_c)
+
+    # --- translations and tilts of every body, in its axes --------------------------------------------------
+    ke = 0.0
+    for b in range(nb):
+        m_z, i_d, i_p, z_g = d3.bodies[b]
+        iz = d3.oop(b)
+        if b < 3:
+            ix, m_xy = 3 * b, Cm[b, L.C_M]
+            r = np.array([q[ix], q[ix + 1], z_g + q[iz]])
+            om_b, om_dot_b, a0_b, grav = om, om_dot, a0, g
+            f_xy = f_tot[b]
+            spin, spin_acc = Om[2] + v[ix + 2], Om_dot[2] + a[ix + 2]   # the body's absolute spin
+        else:
+            k = b - 3
+            ix, m_xy = L.planet_dof(k), P[L.P_MP]
+            r = np.array([rc + q[ix], q[ix + 1], z_g + q[iz]])
+            om_b, om_dot_b = planet_axes(om, k), planet_axes(om_dot, k)
+            a0_b, grav = planet_axes(a0, k), planet_axes(g, k)
+            ang = q[ix + 2] + PL[k, L.L_UNB_PH]
+            unb = P[L.P_MP] * PL[k, L.L_UNB] * (w_c + Om[2] + v[ix + 2]) ** 2
+            f_xy = planet_force[k, :2] + P[L.P_MP] * grav[:2] + unb * np.array([math.cos(ang), math.sin(ang)])
+            spin, spin_acc = om[2] + v[ix + 2], om_dot[2] + a[ix + 2]
+        u = np.array([v[ix], v[ix + 1], v[iz]])
+        fict = _frame_acceleration(r, u, a0_b, om_b, om_dot_b)
+        a[ix:ix + 2] = f_xy / m_xy - fict[:2]
+        a[iz] = f3[iz] / m_z + grav[2] - fict[2]
+        # the rotor equations (docs "Inertia and rotor terms") in the frame (p, q, w): g_b (gyro), s_b, e_b, h_b
+        p_, q_, w = om_b
+        pd_, qd_, wd = om_dot_b
+        t1, t2 = q[iz + 1], q[iz + 2]
+        t1v, t2v = v[iz + 1], v[iz + 2]
+        h_b = i_p * spin - i_d * w
+        gyro = i_p * spin - 2.0 * i_d * w
+        s_b = w * h_b
+        e_b = i_p * spin_acc - i_d * wd
+        a[iz + 1] = (f3[iz + 1] - gyro * t2v - s_b * t1 - e_b * t2 - i_d * pd_ - q_ * h_b) / i_d
+        a[iz + 2] = (f3[iz + 2] + gyro * t1v - s_b * t2 + e_b * t1 - i_d * qd_ + p_ * h_b) / i_d
+        # the Jacobi potential, the circulatory and speed-change works, the housing rates' moments
+        r2 = t1 * t1 + t2 * t2
+        pe += 0.5 * s_b * r2
+        s_b_rate = wd * h_b + w * e_b
+        p_ext += e_b * (t1 * t2v - t2 * t1v) + 0.5 * s_b_rate * r2
+        p_ext += (-i_d * pd_ - q_ * h_b) * t1v + (-i_d * qd_ + p_ * h_b) * t2v
+        ke += 0.5 * (m_z * v[iz] ** 2 + i_d * (t1v ** 2 + t2v ** 2))
+
+    # --- the planar kinetic energy (housing frame) and a moving housing's work --------------------------------
+    ke += 0.5 * (Cm[L.CARRIER, L.C_I] * w_c ** 2 + Cm[L.RING, L.C_I] * v[5] ** 2 + Cm[L.SUN, L.C_I] * v[8] ** 2)
+    for j in range(3):
+        ke += 0.5 * Cm[j, L.C_M] * ((v[3 * j] - w_c * q[3 * j + 1]) ** 2 + (v[3 * j + 1] + w_c * q[3 * j]) ** 2)
+    for k in range(n):
+        i0 = L.planet_dof(k)
+        ke += 0.5 * P[L.P_IP] * (w_c + v[i0 + 2]) ** 2
+        ke += 0.5 * P[L.P_MP] * ((v[i0] - w_c * q[i0 + 1]) ** 2 + (v[i0 + 1] + w_c * (rc + q[i0])) ** 2)
+    if has_base_motion(U):
+        for b in range(nb):
+            iz, z_g, m_z = d3.oop(b), d3.bodies[b, 3], d3.bodies[b, 0]
+            if b < 3:
+                ix, m_xy, to = 3 * b, Cm[b, L.C_M], (lambda x: x)
+                r = np.array([q[ix], q[ix + 1], z_g + q[iz]])
+            else:
+                ix, m_xy, to = L.planet_dof(b - 3), P[L.P_MP], (lambda x, k=b - 3: planet_axes(x, k))
+                r = np.array([rc + q[ix], q[ix + 1], z_g + q[iz]])
+            u = np.array([v[ix] - w_c * r[1], v[ix + 1] + w_c * r[0], v[iz]])   # relative to the housing
+            p_ext += _housing_power(m_xy, m_z, r, u, to(g), to(a0), to(Om), to(Om_dot))
+        spins = (Cm[L.CARRIER, L.C_I] * w_c + Cm[L.RING, L.C_I] * v[5] + Cm[L.SUN, L.C_I] * v[8]
+                 + P[L.P_IP] * sum(w_c + v[L.planet_dof(k) + 2] for k in range(n)))
+        p_ext -= Om_dot[2] * spins
+
+    rec.update({
+        "bearing_radial": -bearing[:, 0], "bearing_tangential": -bearing[:, 1], "shaft": shaft,
+        "kinetic_energy": ke, "potential_energy": pe, "external_power": p_ext, "dissipated_power": pd,
+        "axial_mesh_force": axial_mesh, "tilting_moment": tilt_moment, "face_load_factor": khb,
+        "station_force": station_force, "axial_support_force": axial_force,
+    })
+    return a, rec
+
+
+def _housing_power(m_xy, m_z, r, u, g, a0, om, om_dot):
+    """A moving housing's loads' power on one body [W] (docs "The work of a moving housing"): in the housing
+    frame it feels m (g - a0 - om' x r - om x (om x r)) besides its real loads and the Coriolis force, which
+    does no work on its housing-relative velocity u; m_xy the in-plane mass, m_z the axial one."""
+    load = g - a0 - np.cross(om_dot, r) - np.cross(om, np.cross(om, r))
+    return m_xy * (load[0] * u[0] + load[1] * u[1]) + m_z * load[2] * u[2]
+
+
+def _rollers(P, rel, relv, phi):
+    """The planar rolling-element law on the planet's relative deflection rel (radial, tangential): Z rollers
+    at the cage angle, each K <rel . e_i - gap>_+^e, and the bearing damper while any touches.  Returns
+    (force on the planet, potential, damper power)."""
+    z = int(P[L.P_NROLL])
+    force, e, hit = np.zeros(2), 0.0, False
+    for i in range(z):
+        alpha = P[L.P_CAGE] * phi + TWO_PI * i / z
+        direction = np.array([math.cos(alpha), math.sin(alpha)])
+        comp = rel @ direction - P[L.P_GAP_P]
+        if comp > 0.0:
+            force -= P[L.P_KROLL] * comp ** P[L.P_NEXP] * direction
+            e += P[L.P_KROLL] * comp ** (P[L.P_NEXP] + 1.0) / (P[L.P_NEXP] + 1.0)
+            hit = True
+    p = 0.0
+    if hit:
+        damper = np.array([P[L.P_CPR], P[L.P_CPT]])
+        force -= damper * relv
+        p = float(damper @ relv ** 2)
+    return force, e, p
+
+
+def _station_deflection(d3, b, s, centre, centre_rate, q, v):
+    """Station s (0: A, 1: B) of body b: the mass centre's in-plane deflection (body minus support, its
+    axes) plus the station row's tilt part (less a tilted pin's offset), and its rate."""
+    rows = d3.station_rows[b]
+    dq = np.array([centre[c] + _row_dot(rows[2 * s + c], q) - d3.station_offset[b, 2 * s + c] for c in (0, 1)])
+    dv = np.array([centre_rate[c] + _row_dot(rows[2 * s + c], v) for c in (0, 1)])
+    return dq, dv
+
+
+def _station_bearing(d3, b, centre, centre_rate, q, v, f3, station_force):
+    """Body b's radial bearing at its two stations (station_clearance_um): each station its share of the
+    stiffness and damping and its own circular dead zone; the tilts (and a planet's carrier) take the
+    station forces' generalised parts (into f3).  Returns (the in-plane resultant on the body, potential,
+    damper power, the resultant's spring part); the station forces into station_force.  (Its damper acts on
+    the in-plane rate the caller gives: a central member's in the housing frame, so only the spring part
+    needs the frame's moment in the record.)"""
+    st = d3.stations[b]
+    k, c = st[1:3], st[3:5]
+    total, spring, e, p = np.zeros(2), np.zeros(2), 0.0, 0.0
+    for s, share in enumerate((st[0], 1.0 - st[0])):
+        dq, dv = _station_deflection(d3, b, s, centre, centre_rate, q, v)
+        px, py, on = _clearance(dq[0], dq[1], d3.station_gap[b, s])
+        force = np.zeros(2)
+        if share > 0.0 and on:
+            pen = np.array([float(px), float(py)])
+            force = -share * (k * pen + c * dv)
+            spring -= share * k * pen
+            e += 0.5 * share * float(k @ pen ** 2)
+            p += share * float(c @ dv ** 2)
+            for comp in (0, 1):
+                _row_add(d3.station_rows[b, 2 * s + comp], force[comp], f3)
+        total += force
+        station_force[b, s] = math.hypot(*force)
+    return total, e, p, spring
+
+
+def _station_outputs(d3, b, fb, q, v):
+    """The support forces at stations A and B [N] of a body whose radial bearing acts at its mass centre
+    (fb: that bearing's force on the body, its axes): each station its share of fb plus its linear springs
+    and dampers on the station row's tilt deflection."""
+    st = d3.stations[b]
+    out = np.zeros(2)
+    for s, share in enumerate((st[0], 1.0 - st[0])):
+        dq, dv = _station_deflection(d3, b, s, np.zeros(2), np.zeros(2), q, v)
+        out[s] = math.hypot(*(share * (fb - st[1:3] * dq - st[3:5] * dv)))
+    return out
+
+
+def record_3d(rec) -> np.ndarray:
+    """The 3-D outputs of ``rec`` in the kernel's order (gm_internal.h GM3_REC; three_d.rec3_labels): per
+    planet blocks of N (axial mesh force sun, ring; tilting moment sun, ring; face-load factor sun, ring),
+    then per body blocks of N + 3 (station A, station B, axial support force)."""
+    per_planet = [rec["axial_mesh_force"][:, 0], rec["axial_mesh_force"][:, 1], rec["tilting_moment"][:, 0],
+                  rec["tilting_moment"][:, 1], rec["face_load_factor"][:, 0], rec["face_load_factor"][:, 1]]
+    per_body = [rec["station_force"][:, 0], rec["station_force"][:, 1], rec["axial_support_force"]]
+    return np.concatenate(per_planet + per_body)
+
+
+def record_planar(rec) -> np.ndarray:
+    """The planar part of the record in the kernel's order (reference.record_row's after t, q, v, a)."""
+    return np.concatenate([rec["f_sun"], rec["f_sun_back"], rec["f_ring"], rec["f_ring_back"], rec["delta_sun"],
+                           rec["delta_sun_b"], rec["delta_ring"], rec["delta_ring_b"], rec["bearing_radial"],
+                           rec["bearing_tangential"], rec["shaft"],
+                           [rec["kinetic_energy"], rec["potential_energy"], rec["external_power"],
+                            rec["dissipated_power"]]])
