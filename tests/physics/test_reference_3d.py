@@ -187,6 +187,19 @@ def test_star_arrangement_with_rolling_element_planet_bearings():
     _assert_agree(case, case.random_states(5, 3e-6, True, seed=4))
 
 
+def test_misaligned_bores_on_a_turning_carrier():
+    """guo2014-pg-a with every central member's bore tilted and offset (the supports' zero turning at -w_c
+    in the carrier frame), the ring on station bearings with unequal clearances, under base motion."""
+    bores = {f"three_d__{m}__{key}": value for m, sign in (("sun", 1.0), ("ring", -1.0), ("carrier", 0.5))
+             for key, value in (("bore_tilt_x_urad", 300.0 * sign), ("bore_tilt_y_urad", -200.0 * sign),
+                                ("bore_offset_x_um", 20.0 * sign), ("bore_offset_y_um", -10.0 * sign))}
+    gs = gearset("guo2014-pg-a", three_d__ring__station_clearance_um=[1.0, 3.0], three_d__ring__bearing_a_mm=-80.0,
+                 three_d__ring__bearing_b_mm=150.0, three_d__ring__bearing_a_share=0.6, **bores)
+    case = _Case(gs, as_kernel=True, speed_rpm=3000.0)   # the ring's station bearings: the kernel's record
+    assert np.all(np.any(case.d3.bore != 0.0, axis=1))
+    _assert_agree(case, case.random_states(5, 3e-6, True, seed=8))
+
+
 def test_carrier_bearing_in_the_ring():
     """Seed 000's topology (carrier.bearing_to = 'ring': an internal bearing) on a 10 deg helical PG-B."""
     gs = gearset("guo2014-pg-b", carrier__bearing_to="ring", carrier__bearing_clearance_um=5.0,
@@ -198,6 +211,9 @@ def test_carrier_bearing_in_the_ring():
 # --- the twin's record against the power balance ------------------------------------------------------
 
 CONSTANT = {"mesh__sun_planet__model": "constant", "mesh__ring_planet__model": "constant"}
+BORES = {"three_d__sun__bore_tilt_x_urad": 300.0, "three_d__ring__bore_offset_y_um": 20.0,
+         "three_d__ring__bore_tilt_y_urad": 250.0, "three_d__carrier__bore_tilt_y_urad": -400.0,
+         "three_d__carrier__bore_offset_x_um": 10.0}
 POWER_TOL = 2e-10
 
 
@@ -242,9 +258,12 @@ POWER_CASES = {
              three_d__carrier__axial_clearance_um=4.0, three_d__planet__station_clearance_um=[1.0, 2.0],
              three_d__planet__bearing_a_share=0.7, three_d__ring__bearing_a_mm=-100.0,
              three_d__ring__bearing_b_mm=400.0)),
+    "misaligned bores, fast carrier": (
+        "guo2014-pg-a", dict(speed_rpm=20000.0), True, dict(CONSTANT, **BORES)),
 }
 # where the kernel departs from the derivation (as_kernel): a carrier bearing in the ring (its damper's
-# moment in the carrier's equation), station bearings of a central member (the frame's moment unrecorded)
+# moment in the carrier's equation), station bearings of a central member (the frame's moment and a
+# misaligned bore's moving zero: their work unrecorded)
 DEPARTURES = {
     "carrier bearing in the ring": (
         "guo2014-pg-b", dict(speed_rpm=500.0, output_torque_Nm=300.0), False,
@@ -252,6 +271,10 @@ DEPARTURES = {
     "sun on station bearings": (
         "peng2022-loop", dict(input_member="sun", speed_rpm=12000.0, output_torque_Nm=2800.0), True,
         dict(CONSTANT, three_d__sun__station_clearance_um=[2.0, 4.0])),
+    "ring on station bearings in a misaligned bore": (
+        "guo2014-pg-a", dict(speed_rpm=20000.0), True,
+        dict(CONSTANT, three_d__ring__station_clearance_um=[1.0, 3.0], three_d__ring__bearing_a_mm=-80.0,
+             three_d__ring__bearing_b_mm=150.0, **BORES)),
 }
 
 
@@ -292,8 +315,7 @@ def test_a_wrong_term_is_seen():
     ("three_d.face_slices", dict(three_d__face_slices=8)),
     ("three_d.roller_slices", dict(three_d__planet__roller_slices=4, planet__rollers=12,
                                    planet__roller_contact_stiffness=1e9)),
-    ("three_d.bore_misalignment", dict(three_d__sun__bore_tilt_x_urad=100.0)),
-])
+    ])
 def test_what_the_twin_does_not_take_is_refused(key, overrides):
     gs = gearset("guo2014-pg-a", **overrides)
     with pytest.raises(ParameterError, match=key.replace(".", r"\.")):

@@ -24,7 +24,9 @@ What is in it:
 * the supports: the planar radial bearing at the mass centre (housing axes, clearance), or, with
   ``station_clearance_um``, the radial bearing at the two stations with their own dead zones; the
   linear remainder K_b3d - K_b(planar) (axial, tilting, station coupling) with its damping; the axial
-  springs with play; tilted pins' preload; the planar law of rolling-element planet bearings;
+  springs with play; tilted pins' preload; misaligned bores of the central members (the supports' zero
+  fixed in the housing, turning at -w_c in the carrier frame); the planar law of rolling-element planet
+  bearings;
 * axial and tilt equations in the carrier frame: the full rigid-frame fictitious acceleration
   a0 + w' x r + w x (w x r) + 2 w x v at r = (x, y, z_G + z), and the rotor equations with the
   gyroscopic, centripetal-softening, spin-acceleration and housing-rate terms;
@@ -33,7 +35,7 @@ What is in it:
   factors, station forces, axial support forces).
 
 What is not (refused by :func:`three_d_data`, naming the line): face slices, sliced rolling-element
-bearings, misaligned bores, the elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
+bearings, the elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
 waves (gm_evaluate_sampled) are not twinned either: this evaluates at the tables (an RK4 row, or any
 smooth wave).
 """
@@ -56,7 +58,6 @@ FLANKS = ("A", "B")
 _REFUSED = {
     "three_d.face_slices": "face-sliced meshes (gm_kernel.c x3_slices)",
     "three_d.roller_slices": "sliced rolling-element planet bearings (x3_roller_bearing)",
-    "three_d.bore_misalignment": "misaligned bores (x3_bore)",
     "elastic_ring.on": "the elastic ring",
     "housing.on": "the flexible housing",
 }
@@ -85,6 +86,8 @@ class ThreeDData:
     station_gap: np.ndarray   # (N + 3, 2) radial clearance at A, B [m]; < 0: the bearing at the mass centre
     preload: np.ndarray       # (nq,) tilted pins' constant support load [N, N m]
     station_offset: np.ndarray   # (N + 3, 4) tilted pins' station offsets [m]
+    bore: np.ndarray          # (3, 16) misaligned bores, housing axes: q0_h (x, y, th1, th2), K q0_h, C q0_h,
+    #                           the station rows' offsets (A x, A y, B x, B y); zeros: none
 
     @property
     def nqp(self) -> int:
@@ -147,6 +150,7 @@ def three_d_data(text: str) -> ThreeDData:
         station_gap=values("three_d.station_gap_m", -np.ones(2 * nb)).reshape(nb, 2),
         preload=values("three_d.preload_N", np.zeros(nq)),
         station_offset=values("three_d.station_offset_m", np.zeros(4 * nb)).reshape(nb, 4),
+        bore=values("three_d.bore_misalignment", np.zeros(48)).reshape(3, 16),
     )
 
 
@@ -195,9 +199,10 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
     carrier's equation takes the moment (q_c - q_r) x F of a carrier bearing in the ring (seed 000's
     topology), which the Lagrange equation of theta_c does not have (that bearing's law lives in housing
     axes: its potential's d/d theta_c and its damper's d/d theta_c' cancel the moment), and the record's
-    external power leaves out the frame's moment of the central members' station bearings
-    (station_clearance_um), which the remainder's translation-tilt coupling has.  False (default): the
-    derivation's."""
+    external power leaves out the work of the central members' station bearings (station_clearance_um)
+    that no recorded energy holds: the frame's moment of their spring force (which the remainder's
+    translation-tilt coupling has) and, in a misaligned bore, the moving zero's work (which the
+    remainder's has).  False (default): the derivation's."""
     P, Cm, PL, KT, ET, MODE = data.P, data.C, data.PL, data.KT, data.ET, data.MODE
     n, nb = d3.n, d3.n + 3
     q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
@@ -249,8 +254,39 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
         axial_force[b] = fa
     f3 += d3.preload
     pe -= d3.preload @ q
-    # the frame's moment (docs "Energy"): the central members' remainder and preload loads in the plane do
-    # work f . (w_c z x r) on the housing-frame kinetic energy that the carrier's equation does not take
+    # misaligned bores: each central member's support zero q0_h stands in the housing, so in the carrier
+    # frame it is q0 = R(-theta_c) q0_h (each pair x, y and theta_1, theta_2), turning at q0' = w_c (q0_y,
+    # -q0_x); every support spring deflects by row . (q - q0): the remainder (isotropic about the axis) adds
+    # K q0 + C q0', its energy -q . K q0 (+ a constant), its damper's power (v - q0') C (v - q0') in place
+    # of v C v, and the moving zero's work -q . K q0' - (v - q0') . C q0' is external (docs "Misaligned bores")
+    zero = np.zeros((3, 2, 2))          # per member the zero of x, y and its carrier-frame rate
+    station_zero = np.zeros((3, 2, 4))  # per member the station rows' offsets (A x, A y, B x, B y) and rates
+    for j in range(3):
+        h = d3.bore[j]
+        if not np.any(h):
+            continue
+
+        def turned(pair):
+            x = to_carrier([pair[0], pair[1], 0.0])[:2]
+            return x, w_c * np.array([x[1], -x[0]])
+
+        at = [3 * j, 3 * j + 1, d3.oop(j) + 1, d3.oop(j) + 2]
+        q0, q0v, kq0, kq0v, cq0, cq0v = (np.zeros(4) for _ in range(6))
+        for pair in (0, 1):
+            sl = slice(2 * pair, 2 * pair + 2)
+            q0[sl], q0v[sl] = turned(h[2 * pair:2 * pair + 2])
+            kq0[sl], kq0v[sl] = turned(h[4 + 2 * pair:6 + 2 * pair])
+            cq0[sl], cq0v[sl] = turned(h[8 + 2 * pair:10 + 2 * pair])
+            station_zero[j, 0, sl], station_zero[j, 1, sl] = turned(h[12 + 2 * pair:14 + 2 * pair])
+        qj, vj = q[at], v[at]
+        f3[at] += kq0 + cq0v
+        pe -= kq0 @ qj
+        pd += q0v @ cq0v - 2.0 * vj @ cq0v
+        p_ext -= qj @ kq0v + (vj - q0v) @ cq0v
+        zero[j] = q0[:2], q0v[:2]
+    # the frame's moment (docs "Energy"): the central members' remainder, preload and bore loads in the
+    # plane do work f . (w_c z x r) on the housing-frame kinetic energy that the carrier's equation does
+    # not take
     for j in range(3):
         p_ext += w_c * (f3[3 * j + 1] * q[3 * j] - f3[3 * j] * q[3 * j + 1])
 
@@ -432,21 +468,25 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
     shaft = np.zeros(3)
     f_tot = {}
     for j in range(3):
+        # the bearing deflects from its zero (a misaligned bore's, else 0) at the housing-frame rate
+        centre, centre_rate = q[3 * j:3 * j + 2] - zero[j, 0], v[3 * j:3 * j + 2] - zero[j, 1]
+        bore = station_zero[j] if np.any(d3.bore[j]) else None
         if cb_ring and j == L.CARRIER:
             fb = np.zeros(2)
         elif d3.station_gap[j, 0] >= 0.0:
             # at the stations; the in-plane rates the housing frame's (as the planar bearing's)
             rate = np.array([v[3 * j] - w_c * q[3 * j + 1], v[3 * j + 1] + w_c * q[3 * j]])
-            fb, e, p, spring = _station_bearing(d3, j, q[3 * j:3 * j + 2], rate, q, v, f3, station_force)
+            slip = w_c * np.array([-q[3 * j + 1], q[3 * j]]) + zero[j, 1]
+            fb, e, p, work = _station_bearing(d3, j, centre, rate, q, v, f3, station_force, bore, slip)
             pe += e
             pd += p
-            if not as_kernel:   # the frame's moment of its spring force (as the remainder's, above)
-                p_ext += w_c * (spring[1] * q[3 * j] - spring[0] * q[3 * j + 1])
+            if not as_kernel:   # the frame's moment and the moving zero's work (the kernel counts neither)
+                p_ext += work
         else:
-            fb, e, p = _radial_bearing(Cm[j], q[3 * j:3 * j + 2], v[3 * j:3 * j + 2], cs, sn, w_c)
+            fb, e, p = _radial_bearing(Cm[j], centre, centre_rate, cs, sn, w_c)
             pe += e
             pd += p
-            station_force[j] = _station_outputs(d3, j, fb, q, v)
+            station_force[j] = _station_outputs(d3, j, fb, q, v, bore)
         w_abs = v[3 * j + 2] + Om[2]
         ang = phi_rel[j] + Cm[j, L.C_UNB_PH]
         f_unb = Cm[j, L.C_M] * Cm[j, L.C_UNB] * w_abs ** 2 * np.array([math.cos(ang), math.sin(ang)])
@@ -581,50 +621,62 @@ def _rollers(P, rel, relv, phi):
     return force, e, p
 
 
-def _station_deflection(d3, b, s, centre, centre_rate, q, v):
+def _station_deflection(d3, b, s, centre, centre_rate, q, v, bore=None):
     """Station s (0: A, 1: B) of body b: the mass centre's in-plane deflection (body minus support, its
-    axes) plus the station row's tilt part (less a tilted pin's offset), and its rate."""
+    axes) plus the station row's tilt part (less a tilted pin's offset, and a misaligned bore's: ``bore``,
+    the offsets and their rates, None: none), and its rate."""
     rows = d3.station_rows[b]
-    dq = np.array([centre[c] + _row_dot(rows[2 * s + c], q) - d3.station_offset[b, 2 * s + c] for c in (0, 1)])
-    dv = np.array([centre_rate[c] + _row_dot(rows[2 * s + c], v) for c in (0, 1)])
+    offset, offset_rate = (np.zeros(4), np.zeros(4)) if bore is None else bore
+    dq = np.array([centre[c] + _row_dot(rows[2 * s + c], q) - d3.station_offset[b, 2 * s + c] - offset[2 * s + c]
+                   for c in (0, 1)])
+    dv = np.array([centre_rate[c] + _row_dot(rows[2 * s + c], v) - offset_rate[2 * s + c] for c in (0, 1)])
     return dq, dv
 
 
-def _station_bearing(d3, b, centre, centre_rate, q, v, f3, station_force):
+def _station_bearing(d3, b, centre, centre_rate, q, v, f3, station_force, bore=None, slip=None):
     """Body b's radial bearing at its two stations (station_clearance_um): each station its share of the
     stiffness and damping and its own circular dead zone; the tilts (and a planet's carrier) take the
     station forces' generalised parts (into f3).  Returns (the in-plane resultant on the body, potential,
-    damper power, the resultant's spring part); the station forces into station_force.  (Its damper acts on
-    the in-plane rate the caller gives: a central member's in the housing frame, so only the spring part
-    needs the frame's moment in the record.)"""
+    damper power, the work its loads do outside the record); the station forces into station_force.
+
+    ``slip`` (a central member; None: a planet, whose pin turns with the frame): the rate at which the
+    housing-frame motion of the mass centre and the moving zero leave the carrier-frame potential behind,
+    w_c z x q + q0' (q0' the bore zero's carrier-frame rate).  The record's kinetic energy is the housing
+    frame's and the bearing's potential the carrier frame's, so its loads put F_k . (slip + bo') (spring)
+    and F_d . bo' (damper, which acts on the housing-frame rate) into the record from outside, bo' the
+    rate of a misaligned bore's station offsets (docs "Energy", "Misaligned bores")."""
     st = d3.stations[b]
     k, c = st[1:3], st[3:5]
-    total, spring, e, p = np.zeros(2), np.zeros(2), 0.0, 0.0
+    offset_rate = np.zeros(4) if bore is None else bore[1]
+    total, e, p, work = np.zeros(2), 0.0, 0.0, 0.0
     for s, share in enumerate((st[0], 1.0 - st[0])):
-        dq, dv = _station_deflection(d3, b, s, centre, centre_rate, q, v)
+        dq, dv = _station_deflection(d3, b, s, centre, centre_rate, q, v, bore)
         px, py, on = _clearance(dq[0], dq[1], d3.station_gap[b, s])
         force = np.zeros(2)
         if share > 0.0 and on:
             pen = np.array([float(px), float(py)])
-            force = -share * (k * pen + c * dv)
-            spring -= share * k * pen
+            spring, damper = -share * k * pen, -share * c * dv
+            force = spring + damper
+            if slip is not None:
+                bo_rate = offset_rate[2 * s:2 * s + 2]
+                work += spring @ (slip + bo_rate) + damper @ bo_rate
             e += 0.5 * share * float(k @ pen ** 2)
             p += share * float(c @ dv ** 2)
             for comp in (0, 1):
                 _row_add(d3.station_rows[b, 2 * s + comp], force[comp], f3)
         total += force
         station_force[b, s] = math.hypot(*force)
-    return total, e, p, spring
+    return total, e, p, work
 
 
-def _station_outputs(d3, b, fb, q, v):
+def _station_outputs(d3, b, fb, q, v, bore=None):
     """The support forces at stations A and B [N] of a body whose radial bearing acts at its mass centre
     (fb: that bearing's force on the body, its axes): each station its share of fb plus its linear springs
     and dampers on the station row's tilt deflection."""
     st = d3.stations[b]
     out = np.zeros(2)
     for s, share in enumerate((st[0], 1.0 - st[0])):
-        dq, dv = _station_deflection(d3, b, s, np.zeros(2), np.zeros(2), q, v)
+        dq, dv = _station_deflection(d3, b, s, np.zeros(2), np.zeros(2), q, v, bore)
         out[s] = math.hypot(*(share * (fb - st[1:3] * dq - st[3:5] * dv)))
     return out
 
