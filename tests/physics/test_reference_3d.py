@@ -187,6 +187,20 @@ def test_star_arrangement_with_rolling_element_planet_bearings():
     _assert_agree(case, case.random_states(5, 3e-6, True, seed=4))
 
 
+@pytest.mark.parametrize("name, overrides, options", [
+    ("guo2014-pg-a", dict(three_d__face_slices=8, three_d__sun_planet__lead_slope_error_um=30.0,
+                          mesh__sun_planet__backlash_um=4.0, mesh__ring_planet__backlash_um=4.0), {}),
+    ("hdbt450", dict(three_d__face_slices=5), dict(speed_rpm=300.0, output_torque_Nm=2e5)),
+])
+def test_face_sliced_meshes(name, overrides, options):
+    """Face slices (gm_kernel.c x3_slices): a helical set with a 30 um lead error (partial face contact)
+    and back flanks, a double helix; the slices' K_H-beta among the records."""
+    case = _Case(gearset(name, **overrides), **options)
+    recs = _assert_agree(case, case.random_states(6, 3e-6, True, seed=12))
+    khb = np.concatenate([r["face_load_factor"].ravel() for r in recs])
+    assert np.any(khb > 2.0) and np.any((khb > 0.0) & (khb < 2.0))   # partial and full face contact
+
+
 def test_misaligned_bores_on_a_turning_carrier():
     """guo2014-pg-a with every central member's bore tilted and offset (the supports' zero turning at -w_c
     in the carrier frame), the ring on station bearings with unequal clearances, under base motion."""
@@ -217,13 +231,15 @@ BORES = {"three_d__sun__bore_tilt_x_urad": 300.0, "three_d__ring__bore_offset_y_
 POWER_TOL = 2e-10
 
 
-def _power_residual(case, q, v, U, as_kernel=False, h=2e-7):
+def _power_residual(case, q, v, U, as_kernel=False, steps=(2e-7, 5e-8)):
     """dE/dt + P_diss - P_ext at (q, v) [relative to the largest of the three]: E = kinetic + potential
     energy of the twin's record, differentiated along the motion (q + s v + s^2 a / 2, v + s a, the
     references turning at their speeds, the housing's rate changing at its given rate: the rotors' Jacobi
     potential depends on it) by central differences of s = h and 2 h, Richardson-extrapolated (error
-    ~ (w h)^4 at w ~ 1e4 rad/s: 1e-13).  Zero for a model whose record holds every work: the energy
-    argument the twin's record (and, through the comparison above, the kernel's) is held to."""
+    ~ (w h)^4 at w ~ 1e4 rad/s: 1e-13), the smaller of two steps h: a contact's kink within 2 h of the
+    state spoils the larger one only, a missing work spoils both alike.  Zero for a model whose record
+    holds every work: the energy argument the twin's record (and, through the comparison above, the
+    kernel's) is held to."""
     tref = case.start[1 + 2 * case.nq:1 + 2 * case.nq + 3]
     speed = U[L.U_SPEED:L.U_SPEED + 3]
     a, rec = R3.evaluate_3d(q, v, tref, U, case.sim.data, case.d3, as_kernel=as_kernel)
@@ -238,12 +254,15 @@ def _power_residual(case, q, v, U, as_kernel=False, h=2e-7):
     def rate(step):
         return (energy(step) - energy(-step)) / (2.0 * step)
 
-    de = (4.0 * rate(h) - rate(2.0 * h)) / 3.0
-    powers = (de, rec["dissipated_power"], rec["external_power"])
-    return (de + rec["dissipated_power"] - rec["external_power"]) / max(abs(x) for x in powers)
+    residuals = []
+    for h in steps:
+        de = (4.0 * rate(h) - rate(2.0 * h)) / 3.0
+        powers = (de, rec["dissipated_power"], rec["external_power"])
+        residuals.append((de + rec["dissipated_power"] - rec["external_power"]) / max(abs(x) for x in powers))
+    return min(residuals, key=abs)
 
 
-# Conservative laws only: constant mesh stiffness (a stiffness wave's parametric work is not in the
+# Conservative laws only (face slices are: their potential is the record's): constant mesh stiffness (a stiffness wave's parametric work is not in the
 # record), no runout (a prescribed displacement), isotropic bearings behind clearances (an anisotropic
 # law on a circular dead zone is no gradient) and no rolling elements (their cage turns with the planet
 # without a reaction on its spin).
@@ -258,6 +277,10 @@ POWER_CASES = {
              three_d__carrier__axial_clearance_um=4.0, three_d__planet__station_clearance_um=[1.0, 2.0],
              three_d__planet__bearing_a_share=0.7, three_d__ring__bearing_a_mm=-100.0,
              three_d__ring__bearing_b_mm=400.0)),
+    "face slices in partial contact, double helix": (
+        "guo2014-pg-a", dict(speed_rpm=20000.0), True,
+        dict(CONSTANT, gearset__double_helical=True, three_d__face_slices=6,
+             three_d__sun_planet__lead_slope_error_um=30.0, mesh__sun_planet__backlash_um=4.0)),
     "misaligned bores, fast carrier": (
         "guo2014-pg-a", dict(speed_rpm=20000.0), True, dict(CONSTANT, **BORES)),
 }
@@ -312,7 +335,6 @@ def test_a_wrong_term_is_seen():
 
 
 @pytest.mark.parametrize("key, overrides", [
-    ("three_d.face_slices", dict(three_d__face_slices=8)),
     ("three_d.roller_slices", dict(three_d__planet__roller_slices=4, planet__rollers=12,
                                    planet__roller_contact_stiffness=1e9)),
     ])

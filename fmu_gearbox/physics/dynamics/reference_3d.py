@@ -20,7 +20,8 @@ What is in it:
 * a flank in contact carries the tilting spring k_tilt k(t) / k_mean on its face tilt
   theta_w = w . (theta_gear - theta_planet) (+ a lead slope, + the runout) and its damper
   c_m k_tilt / k_mean; a double helix adds its half-difference spring k(t) (d . q) with the flank's
-  damper; the centre of stiffness is in the rows;
+  damper; the centre of stiffness is in the rows; or, with ``face_slices`` = n, each flank (each helix)
+  is n unilateral springs along the face in their place;
 * the supports: the planar radial bearing at the mass centre (housing axes, clearance), or, with
   ``station_clearance_um``, the radial bearing at the two stations with their own dead zones; the
   linear remainder K_b3d - K_b(planar) (axial, tilting, station coupling) with its damping; the axial
@@ -34,8 +35,8 @@ What is in it:
   powers (with the 3-D terms), and the 3-D outputs (axial mesh forces, tilting moments, face-load
   factors, station forces, axial support forces).
 
-What is not (refused by :func:`three_d_data`, naming the line): face slices, sliced rolling-element
-bearings, the elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
+What is not (refused by :func:`three_d_data`, naming the line): sliced rolling-element bearings, the
+elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
 waves (gm_evaluate_sampled) are not twinned either: this evaluates at the tables (an RK4 row, or any
 smooth wave).
 """
@@ -56,7 +57,6 @@ FLANKS = ("A", "B")
 
 # lines of the gear-set text the twin does not take (key -> why)
 _REFUSED = {
-    "three_d.face_slices": "face-sliced meshes (gm_kernel.c x3_slices)",
     "three_d.roller_slices": "sliced rolling-element planet bearings (x3_roller_bearing)",
     "elastic_ring.on": "the elastic ring",
     "housing.on": "the flexible housing",
@@ -86,6 +86,8 @@ class ThreeDData:
     station_gap: np.ndarray   # (N + 3, 2) radial clearance at A, B [m]; < 0: the bearing at the mass centre
     preload: np.ndarray       # (nq,) tilted pins' constant support load [N, N m]
     station_offset: np.ndarray   # (N + 3, 4) tilted pins' station offsets [m]
+    face_slices: int          # 0: the line spring and tilting spring; n >= 2: n slices per flank and helix
+    helices: int              # 2: a double helix (its halves' difference row), 1: one helix
     bore: np.ndarray          # (3, 16) misaligned bores, housing axes: q0_h (x, y, th1, th2), K q0_h, C q0_h,
     #                           the station rows' offsets (A x, A y, B x, B y); zeros: none
 
@@ -128,8 +130,8 @@ def three_d_data(text: str) -> ThreeDData:
         K[i, j] = K[j, i] = k     # the text holds the upper triangle
         C[i, j] = C[j, i] = c
     tilt = values("three_d.tilt_stiffness_Nm_per_rad")
-    dh = values("three_d.dh_rows") if "three_d.double_helical" in lines and lines["three_d.double_helical"][0] != "0" \
-        else np.zeros(n * 24)
+    double = "three_d.double_helical" in lines and lines["three_d.double_helical"][0] != "0"
+    dh = values("three_d.dh_rows") if double else np.zeros(n * 24)
     wob = values("three_d.axial_runout", np.zeros(2 * nb))
     return ThreeDData(
         n=n,
@@ -150,6 +152,8 @@ def three_d_data(text: str) -> ThreeDData:
         station_gap=values("three_d.station_gap_m", -np.ones(2 * nb)).reshape(nb, 2),
         preload=values("three_d.preload_N", np.zeros(nq)),
         station_offset=values("three_d.station_offset_m", np.zeros(4 * nb)).reshape(nb, 4),
+        face_slices=int(values("three_d.face_slices", [0])[0]),
+        helices=2 if double else 1,
         bore=values("three_d.bore_misalignment", np.zeros(48)).reshape(3, 16),
     )
 
@@ -369,13 +373,33 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
                 rate = grad @ rates + row @ v_oop
                 rec[dkeys[(mesh, fl)]][k] = comp + off if fl == "A" else -(comp + off)
                 th = trow @ (x_oop + wob) + d3.tilt_offset[k, mi, fi]   # the face tilt (lead slope, runout)
+                thv = trow @ v_oop
+                kf = scale * _lookup(KT[table], clock[mesh] - PL[k, gcol])
+                cm = damping[mesh]
+                if d3.face_slices:
+                    if off < 0.0:
+                        continue
+                    F, M, D, flank_khb, e, p = _sliced_flank(d3, mi, comp, rate, th, thv, drow @ x_oop, drow @ v_oop,
+                                                             kf, cm, always)
+                    pe += e
+                    pd += p
+                    if fl == loaded:
+                        khb[k, mi] = flank_khb
+                    rec[keys[(mesh, fl)]][k] = F
+                    f_gear[j] -= F * grad[:2]
+                    q_gear[j] -= F * grad[2]
+                    planet_force[k] -= F * grad[3:]
+                    f_oop = -F * row - M * trow - D * drow
+                    tilt_moment[k, mi] += M
+                    axial_mesh[k, mi] += -F * row[3] - D * drow[3]
+                    f3[gat:gat + 3] += f_oop[:3]
+                    f3[pat:pat + 3] += f_oop[3:]
+                    continue
                 if fl == loaded:
                     khb[k, mi] = _face_load_factor(comp, th, d3.face_tilt_stiffness[mi], d3.k_mean[mi],
                                                    d3.face_width[mi])
                 if off < 0.0 or not (comp > 0.0 or always):
                     continue   # no such flank, or open
-                kf = scale * _lookup(KT[table], clock[mesh] - PL[k, gcol])
-                cm = damping[mesh]
                 F = kf * comp + cm * rate
                 if F < 0.0 and not always:
                     F = 0.0    # a contact cannot pull
@@ -391,7 +415,6 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
                 # the tilting spring and damper (follow the flank's stiffness wave, only in contact)
                 kt = d3.tilt_stiffness[mi] * kf / d3.k_mean[mi]
                 ct = cm * d3.tilt_stiffness[mi] / d3.k_mean[mi]
-                thv = trow @ v_oop
                 M = kt * th + ct * thv
                 f_oop -= M * trow
                 pe += 0.5 * kt * th * th
@@ -589,6 +612,42 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
         "station_force": station_force, "axial_support_force": axial_force,
     })
     return a, rec
+
+
+def _sliced_flank(d3, mi, comp, rate, th, thv, dq, dv, kf, cm, always):
+    """A face-sliced flank (docs "Face-sliced meshes"): each helix h (sigma_h = +1, -1 for a double helix)
+    is n springs kf / (n H) with dampers cm / (n H) at offsets s_i along the face from its centre, the
+    midpoints ((i + 1/2) / n - 1/2) stretched so that their tilting stiffness is the mesh's,
+    sum k_i s_i^2 = k_tilt k / k_mean (s_i = u_i sqrt(12 k_tilt / k_mean / (1 - 1/n^2))).  Slice i
+    compresses by d_i = comp + sigma_h dq + th s_i and acts only while d_i > 0 (a contact cannot pull).
+    Returns the flank force F = sum f_i, the moment M = sum f_i s_i, the halves' difference
+    D = sum sigma_h f_i, K_H-beta (the larger helix's peak over mean slice load; 0: open), the potential
+    and the damper power."""
+    n, helices = d3.face_slices, d3.helices
+    u = (np.arange(n) + 0.5) / n - 0.5
+    offsets = u * math.sqrt(12.0 * d3.tilt_stiffness[mi] / d3.k_mean[mi] / (1.0 - 1.0 / n ** 2))
+    k_i, c_i = kf / (n * helices), cm / (n * helices)
+    F = M = D = e = p = 0.0
+    khb = 0.0
+    for sigma in ((1.0, -1.0) if helices == 2 else (1.0,)):
+        loads = np.zeros(n)
+        for i, s_i in enumerate(offsets):
+            d_i = comp + sigma * dq + th * s_i
+            if not (d_i > 0.0 or always):
+                continue
+            r_i = rate + sigma * dv + thv * s_i
+            f_i = k_i * d_i + c_i * r_i
+            if f_i < 0.0 and not always:
+                f_i = 0.0
+            loads[i] = f_i
+            e += 0.5 * k_i * d_i * d_i
+            p += (f_i - k_i * d_i) * r_i
+        F += loads.sum()
+        M += loads @ offsets
+        D += sigma * loads.sum()
+        if loads.sum() > 0.0:
+            khb = max(khb, loads.max() / loads.mean())
+    return F, M, D, khb, e, p
 
 
 def _housing_power(m_xy, m_z, r, u, g, a0, om, om_dot):
