@@ -187,6 +187,26 @@ def test_star_arrangement_with_rolling_element_planet_bearings():
     _assert_agree(case, case.random_states(5, 3e-6, True, seed=4))
 
 
+ROLLERS = dict(gearset__helix_angle_deg=15.0, three_d__helix_hand="left", planet__rollers=15,
+               planet__roller_contact_stiffness=8.6e8, planet__bearing_clearance_um=2.0)
+
+
+@pytest.mark.parametrize("law", [
+    dict(three_d__planet__roller_slices=4, planet__roller_exponent=10.0 / 9.0),
+    dict(three_d__planet__roller_slices=3, three_d__planet__bearing_a_share=0.7),
+    dict(three_d__planet__roller_slices=6, three_d__planet__roller_law="line_contact",
+         three_d__planet__roller_crown="circular", three_d__planet__roller_crown_drop_um=3.0),
+    dict(three_d__planet__roller_slices=6, three_d__planet__roller_law="line_contact",
+         three_d__planet__roller_crown="logarithmic", three_d__planet__roller_crown_drop_um=1.0),
+], ids=["planar law", "unequal rows", "line law, circular crown", "line law, logarithmic crown"])
+def test_sliced_rolling_element_bearings(law):
+    """Sliced rolling-element planet bearings (gm_kernel.c x3_roller_bearing) on the star stage: the planar
+    law in laminae, unequal rows, the line-contact law with either crown."""
+    case = _Case(gearset("eecs-row1", **ROLLERS, **law), speed_rpm=1500.0, output_torque_Nm=200.0)
+    assert case.d3.roller_slices > 0
+    _assert_agree(case, case.random_states(3, 3e-6, True, seed=13))
+
+
 @pytest.mark.parametrize("name, overrides, options", [
     ("guo2014-pg-a", dict(three_d__face_slices=8, three_d__sun_planet__lead_slope_error_um=30.0,
                           mesh__sun_planet__backlash_um=4.0, mesh__ring_planet__backlash_um=4.0), {}),
@@ -231,13 +251,14 @@ BORES = {"three_d__sun__bore_tilt_x_urad": 300.0, "three_d__ring__bore_offset_y_
 POWER_TOL = 2e-10
 
 
-def _power_residual(case, q, v, U, as_kernel=False, steps=(2e-7, 5e-8)):
+def _power_residual(case, q, v, U, as_kernel=False, steps=(2e-7, 5e-8, 1.25e-8)):
     """dE/dt + P_diss - P_ext at (q, v) [relative to the largest of the three]: E = kinetic + potential
     energy of the twin's record, differentiated along the motion (q + s v + s^2 a / 2, v + s a, the
     references turning at their speeds, the housing's rate changing at its given rate: the rotors' Jacobi
     potential depends on it) by central differences of s = h and 2 h, Richardson-extrapolated (error
-    ~ (w h)^4 at w ~ 1e4 rad/s: 1e-13), the smaller of two steps h: a contact's kink within 2 h of the
-    state spoils the larger one only, a missing work spoils both alike.  Zero for a model whose record
+    ~ (w h)^4 at w ~ 1e4 rad/s: 1e-13), the smallest over three steps h: a contact's kink within 2 h of
+    the state spoils the larger ones only (hundreds of roller laminae put one within 1e-7 s), a missing
+    work spoils all alike.  Zero for a model whose record
     holds every work: the energy argument the twin's record (and, through the comparison above, the
     kernel's) is held to."""
     tref = case.start[1 + 2 * case.nq:1 + 2 * case.nq + 3]
@@ -264,8 +285,9 @@ def _power_residual(case, q, v, U, as_kernel=False, steps=(2e-7, 5e-8)):
 
 # Conservative laws only (face slices are: their potential is the record's): constant mesh stiffness (a stiffness wave's parametric work is not in the
 # record), no runout (a prescribed displacement), isotropic bearings behind clearances (an anisotropic
-# law on a circular dead zone is no gradient) and no rolling elements (their cage turns with the planet
-# without a reaction on its spin).
+# law on a circular dead zone is no gradient), rolling elements only with the cage held (it turns with the
+# planet without a reaction on its spin) and of exponent 1 (the 10/9 law's curvature at contact defeats the
+# differences).
 POWER_CASES = {
     "helical, contact loss, back flanks, base motion": (
         "guo2014-pg-a", dict(speed_rpm=20000.0), True,
@@ -281,6 +303,11 @@ POWER_CASES = {
         "guo2014-pg-a", dict(speed_rpm=20000.0), True,
         dict(CONSTANT, gearset__double_helical=True, three_d__face_slices=6,
              three_d__sun_planet__lead_slope_error_um=30.0, mesh__sun_planet__backlash_um=4.0)),
+    "sliced rollers, unequal rows": (   # the cage held (cage_ratio 0): its turning would do work
+        "eecs-row1", dict(speed_rpm=1500.0, output_torque_Nm=200.0), True,
+        dict(CONSTANT, gearset__helix_angle_deg=15.0, three_d__helix_hand="left", planet__rollers=15,
+             planet__roller_contact_stiffness=8.6e8, planet__roller_exponent=1.0, planet__bearing_clearance_um=2.0,
+             planet__cage_ratio=0.0, three_d__planet__roller_slices=4, three_d__planet__bearing_a_share=0.7)),
     "misaligned bores, fast carrier": (
         "guo2014-pg-a", dict(speed_rpm=20000.0), True, dict(CONSTANT, **BORES)),
 }
@@ -334,14 +361,11 @@ def test_a_wrong_term_is_seen():
     assert err["tilt"] > 1e3 * TOL
 
 
-@pytest.mark.parametrize("key, overrides", [
-    ("three_d.roller_slices", dict(three_d__planet__roller_slices=4, planet__rollers=12,
-                                   planet__roller_contact_stiffness=1e9)),
-    ])
-def test_what_the_twin_does_not_take_is_refused(key, overrides):
-    gs = gearset("guo2014-pg-a", **overrides)
-    with pytest.raises(ParameterError, match=key.replace(".", r"\.")):
-        R3.three_d_data(gearset_text(gs, three_d=True))
+@pytest.mark.parametrize("line", ["elastic_ring.on 1", "housing.on 1"])
+def test_what_the_twin_does_not_take_is_refused(line):
+    text = gearset_text(gearset("guo2014-pg-a"), three_d=True) + line + "\n"
+    with pytest.raises(ParameterError, match=line.split()[0].replace(".", r"\.")):
+        R3.three_d_data(text)
 
 
 def test_a_planar_text_is_refused():

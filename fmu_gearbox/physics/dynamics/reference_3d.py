@@ -27,7 +27,8 @@ What is in it:
   linear remainder K_b3d - K_b(planar) (axial, tilting, station coupling) with its damping; the axial
   springs with play; tilted pins' preload; misaligned bores of the central members (the supports' zero
   fixed in the housing, turning at -w_c in the carrier frame); the planar law of rolling-element planet
-  bearings;
+  bearings, or their sliced form (rows of rollers at the stations, each roller in laminae along the pin,
+  the planar law's or the line-contact law with its crown);
 * axial and tilt equations in the carrier frame: the full rigid-frame fictitious acceleration
   a0 + w' x r + w x (w x r) + 2 w x v at r = (x, y, z_G + z), and the rotor equations with the
   gyroscopic, centripetal-softening, spin-acceleration and housing-rate terms;
@@ -35,8 +36,7 @@ What is in it:
   powers (with the 3-D terms), and the 3-D outputs (axial mesh forces, tilting moments, face-load
   factors, station forces, axial support forces).
 
-What is not (refused by :func:`three_d_data`, naming the line): sliced rolling-element bearings, the
-elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
+What is not (refused by :func:`three_d_data`, naming the line): the elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
 waves (gm_evaluate_sampled) are not twinned either: this evaluates at the tables (an RK4 row, or any
 smooth wave).
 """
@@ -57,7 +57,6 @@ FLANKS = ("A", "B")
 
 # lines of the gear-set text the twin does not take (key -> why)
 _REFUSED = {
-    "three_d.roller_slices": "sliced rolling-element planet bearings (x3_roller_bearing)",
     "elastic_ring.on": "the elastic ring",
     "housing.on": "the flexible housing",
 }
@@ -88,6 +87,12 @@ class ThreeDData:
     station_offset: np.ndarray   # (N + 3, 4) tilted pins' station offsets [m]
     face_slices: int          # 0: the line spring and tilting spring; n >= 2: n slices per flank and helix
     helices: int              # 2: a double helix (its halves' difference row), 1: one helix
+    roller_slices: int        # laminae per roller of a sliced rolling-element bearing (0: the planar law)
+    roller_rows: np.ndarray   # (N, 20): a0_r, a0_t, a1_r, a1_t on (planet th1, th2, carrier th1, th2), a tilted
+    #                           pin's offsets of the four; the deflection at z along the pin is (a0 + z a1) . tilts
+    roller_stations: np.ndarray   # z_A, z_B [m], station A's share, the roller length [m]
+    roller_contact: np.ndarray | None   # the line-contact law: K_L [N/m^(10/9)], crown (0 none, 1 circular,
+    #                                     2 logarithmic), its drop or scale [m]; None: the planar law
     bore: np.ndarray          # (3, 16) misaligned bores, housing axes: q0_h (x, y, th1, th2), K q0_h, C q0_h,
     #                           the station rows' offsets (A x, A y, B x, B y); zeros: none
 
@@ -153,6 +158,10 @@ def three_d_data(text: str) -> ThreeDData:
         preload=values("three_d.preload_N", np.zeros(nq)),
         station_offset=values("three_d.station_offset_m", np.zeros(4 * nb)).reshape(nb, 4),
         face_slices=int(values("three_d.face_slices", [0])[0]),
+        roller_slices=int(values("three_d.roller_slices", [0])[0]),
+        roller_rows=values("three_d.roller_rows", np.zeros(20 * n)).reshape(n, 20),
+        roller_stations=values("three_d.roller_stations", np.zeros(4)),
+        roller_contact=values("three_d.roller_contact"),
         helices=2 if double else 1,
         bore=values("three_d.bore_misalignment", np.zeros(48)).reshape(3, 16),
     )
@@ -443,6 +452,8 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
         relv = np.array([v[i0] - (v_c[0] * cp + v_c[1] * sp), v[i0 + 1] - (-v_c[0] * sp + v_c[1] * cp)])
         if d3.station_gap[3 + k, 0] >= 0.0:   # at the stations (refused with rollers: three_d.py)
             fb, e, p, _ = _station_bearing(d3, 3 + k, rel, relv, q, v, f3, station_force)
+        elif d3.roller_slices:
+            fb, e, p, station_force[3 + k] = _sliced_rollers(P, d3, k, rel, relv, q, v, f3)
         else:   # at the mass centre: the rollers' or the linear law, the stations' outputs from its force
             if P[L.P_NROLL] > 0:
                 fb, e, p = _rollers(P, rel, relv, q[i0 + 2])
@@ -678,6 +689,58 @@ def _rollers(P, rel, relv, phi):
         force -= damper * relv
         p = float(damper @ relv ** 2)
     return force, e, p
+
+
+def _sliced_rollers(P, d3, k, rel, relv, q, v, f3):
+    """Planet k's sliced rolling-element bearing (docs "Sliced rolling-element planet bearings", "The
+    line-contact law"): each station s (z_s) is a row of the Z rollers at the cage angle (cage ratio x the
+    planet's spin from the carrier) + 2 pi i / Z, each roller n laminae at z_j = z_s - L/2 + (j + 1/2) L / n.
+    Lamina j of roller i deflects along e_i by the planet's deflection from its pin there, rel + (a0 + z_j
+    a1) . tilts (a tilted pin's offsets taken off), less the clearance (and the line law's crown drop at
+    u_j = (2 j + 1) / n - 1), and carries Q = k_l <delta>_+^e: the planar law k_l = w_s K / n with its
+    exponent (w_A the station's share), the line law K_L / n with 10/9 (whole rows).  -Q e_i acts on the
+    planet at z_j (its tilts and the carrier's take the generalised parts, into f3) and on the pin
+    opposite; the planar damper on the mass centre's rate while any lamina touches.  Returns (the in-plane
+    resultant on the planet, potential, damper power, each row's force with its share of the damper)."""
+    i0 = L.planet_dof(k)
+    rows = d3.roller_rows[k]
+    at = [d3.oop(3 + k) + 1, d3.oop(3 + k) + 2, d3.oop(L.CARRIER) + 1, d3.oop(L.CARRIER) + 2]
+    a0 = np.array([rows[0:4] @ q[at] - rows[16], rows[4:8] @ q[at] - rows[17]])     # radial, tangential
+    a1 = np.array([rows[8:12] @ q[at] - rows[18], rows[12:16] @ q[at] - rows[19]])
+    z_stations, share_a, length = d3.roller_stations[:2], d3.roller_stations[2], d3.roller_stations[3]
+    n, z_rollers = d3.roller_slices, int(P[L.P_NROLL])
+    line = d3.roller_contact is not None
+    u = (2.0 * np.arange(n) + 1.0) / n - 1.0
+    if line:
+        k_roller, exponent, (kind, drop) = d3.roller_contact[0], 10.0 / 9.0, d3.roller_contact[1:]
+        crown = drop * u * u if kind == 1 else (-drop * np.log1p(-u * u) if kind == 2 else np.zeros(n))
+    else:
+        k_roller, exponent, crown = P[L.P_KROLL], P[L.P_NEXP], np.zeros(n)
+    row_force, e, touching = np.zeros((2, 2)), 0.0, False
+    for s, share in enumerate((share_a, 1.0 - share_a)):
+        if not share > 0.0:
+            continue
+        k_l = (k_roller if line else share * k_roller) / n
+        for j in range(n):
+            z = z_stations[s] - 0.5 * length + (j + 0.5) * length / n
+            deflection = rel + a0 + z * a1     # the planet's from its pin at z (radial, tangential)
+            for i in range(z_rollers):
+                alpha = P[L.P_CAGE] * q[i0 + 2] + TWO_PI * i / z_rollers
+                direction = np.array([math.cos(alpha), math.sin(alpha)])
+                delta = deflection @ direction - P[L.P_GAP_P] - crown[j]
+                if not delta > 0.0:
+                    continue
+                load = k_l * delta ** exponent
+                force = -load * direction
+                row_force[s] += force
+                e += load * delta / (exponent + 1.0)
+                touching = True
+                for c, target in enumerate(at):   # the tilts' generalised parts at z
+                    f3[target] += force[0] * (rows[c] + z * rows[8 + c]) + force[1] * (rows[4 + c] + z * rows[12 + c])
+    damper = -np.array([P[L.P_CPR], P[L.P_CPT]]) * relv if touching else np.zeros(2)
+    p = -float(damper @ relv)
+    stations = [math.hypot(*(row_force[s] + share * damper)) for s, share in enumerate((share_a, 1.0 - share_a))]
+    return row_force.sum(axis=0) + damper, e, p, np.array(stations)
 
 
 def _station_deflection(d3, b, s, centre, centre_rate, q, v, bore=None):
