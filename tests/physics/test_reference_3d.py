@@ -293,7 +293,7 @@ POWER_CASES = {
         "guo2014-pg-a", dict(speed_rpm=20000.0), True,
         dict(CONSTANT, mesh__sun_planet__backlash_um=4.0, mesh__ring_planet__backlash_um=4.0)),
     "double helix, lead errors, tilted pins, axial and station play, base motion": (
-        "hdbt450", dict(speed_rpm=3000.0, output_torque_Nm=2e5), True,
+        "hdbt450", dict(speed_rpm=1000.0, output_torque_Nm=2e4), True,
         dict(CONSTANT, three_d__sun_planet__lead_slope_error_um=8.0, three_d__planet__pin_tilt_radial_urad=150.0,
              three_d__sun__axial_clearance_um=3.0, three_d__planet__axial_clearance_um=2.0,
              three_d__carrier__axial_clearance_um=4.0, three_d__planet__station_clearance_um=[1.0, 2.0],

@@ -36,9 +36,13 @@ What is in it:
   powers (with the 3-D terms), and the 3-D outputs (axial mesh forces, tilting moments, face-load
   factors, station forces, axial support forces).
 
-What is not (refused by :func:`three_d_data`, naming the line): the elastic ring, the flexible housing.  Verlet's step-sampled rows of stepped
-waves (gm_evaluate_sampled) are not twinned either: this evaluates at the tables (an RK4 row, or any
-smooth wave).
+What is not (refused by :func:`three_d_data`, naming the line): the elastic ring, the flexible housing.
+Nor the static start, the integrators, or Verlet's step-sampled rows of stepped waves
+(gm_evaluate_sampled): this evaluates at the tables (an RK4 row, or any smooth wave).
+
+``as_kernel`` (:func:`evaluate_3d`) reproduces the kernel where it departs from the derivation: found with
+this twin's record and the power balance (tests/physics/test_reference_3d.py; docs/three-d-dynamics.md
+"The numpy twin of the 3-D evaluation").
 """
 
 from __future__ import annotations
