@@ -7,6 +7,9 @@ classified as in-phase (rotational modes), sequential (translational) or counter
 
 from __future__ import annotations
 
+import math
+
+from ..errors import ParameterError
 from ..physics.kinematics import kinematics_report
 from ..physics.params import load_gearset
 from .common import add_gearset_argument, finite_float, nonnegative_float, print_json, print_table
@@ -23,9 +26,30 @@ def add_arguments(p) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output (exact documented keys)")
 
 
+def _non_finite(value, path: str):
+    """The first key path under ``value`` whose number is not finite (an overflow), or None."""
+    if isinstance(value, dict):
+        return next((p for k, v in value.items() if (p := _non_finite(v, f"{path}.{k}" if path else str(k)))), None)
+    if isinstance(value, (list, tuple)):
+        return next((p for i, v in enumerate(value) if (p := _non_finite(v, f"{path}[{i}]"))), None)
+    if isinstance(value, float) and not math.isfinite(value):
+        return path
+    return None
+
+
+def _refuse_overflow(rep: dict, args) -> None:
+    """Finite inputs whose products overflow (1e300 rpm times 1e300 N m) are refused, not printed
+    as inf kW or written as JSON null."""
+    where = _non_finite(rep, "")
+    if where is not None:
+        raise ParameterError(f"--speed-rpm {args.speed_rpm:g} with --output-torque-Nm {args.output_torque_Nm:g}: "
+                             f"{where} overflows (not a finite number): check the speed and the torque")
+
+
 def run(args) -> int:
     gs = load_gearset(args.gearset)
     rep = kinematics_report(gs, args.input, args.speed_rpm, args.fixed, args.output_torque_Nm)
+    _refuse_overflow(rep, args)
     if args.json:
         print_json(rep)
         return 0

@@ -678,6 +678,23 @@ def _print_three_d(t: dict, n: int) -> None:
     print_table(rows, ("bearings", "station A max N", "station B max N", "axial mean N", "axial max N"))
 
 
+# |power balance error| above this share of the input work: the steps do not resolve the run (its
+# impacts, its contact changes) and its statistics are not to be trusted; resolved runs of the
+# presets stay below 1e-3 (docs/dynamics.md)
+POWER_BALANCE_WARNING = 0.05
+
+
+def _warn_unresolved(summary: dict, args) -> None:
+    err = summary.get("power_balance_error")
+    if err is None or not abs(err) > POWER_BALANCE_WARNING:
+        return
+    sep = summary.get("contact", {}).get("separation_fraction")
+    why = f" (the teeth separate {100 * sep:.3g} % of the time)" if sep else ""
+    print(f"warning: the power balance misses by {100 * abs(err):.3g} % of the input work{why}: the steps do "
+          f"not resolve this run; rerun with a larger --steps-per-mesh (now {args.steps_per_mesh}) or check the "
+          f"input", file=sys.stderr)
+
+
 def run(args) -> int:
     try:
         out = simulate(args)
@@ -688,6 +705,7 @@ def run(args) -> int:
         return 1
     if args.out:
         write_npz(args.out, out)
+    _warn_unresolved(out["summary"], args)
     if args.json:
         doc = dict(out["summary"])
         doc["run"] = out["run"]

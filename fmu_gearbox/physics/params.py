@@ -188,7 +188,8 @@ def _mesh_section(mesh: str) -> Section:
         Field("damping_ratio", FLOAT, "-", "Mesh damping ratio, c = 2 zeta sqrt(k m_eq) with the "
               "equivalent mass of the pair", default=0.05, minimum=0.0, maximum=2.0),
         Field("profile_error_um", FLOAT_LIST, "um", "Static transmission error amplitudes A_h of mesh "
-              "harmonics h = 1, 2, ... (tooth profile errors)", default=None),
+              "harmonics h = 1, 2, ... (tooth profile errors; a millimetre is beyond any tooth, and far "
+              "beyond it the forces overflow)", default=None, minimum=-1000.0, maximum=1000.0),
         Field("profile_error_phase_deg", FLOAT_LIST, "deg", "Phases of the profile-error harmonics",
               default=None),
         Field("tip_relief_um", FLOAT, "um", "Tip relief amount (seed 003)", default=0.0, minimum=0.0,

@@ -334,6 +334,10 @@ class RunLog:
         """ParameterError unless the file holds fmu-gearbox FMU channels (an MCAP file of another
         tool is not a run log: say so and what it has)."""
         if not self.instances():
+            if self.note and self.header is not None and "fmu-gearbox" in (self.header.library or ""):
+                # our own writer's file, torn before its first channel: a killed run, not a foreign file
+                raise ParameterError(f"{self.path}: a run log of fmu-gearbox cut off before its first FMU channel "
+                                     f"({self.what_it_has()}): nothing logged survives")
             raise ParameterError(f"{self.path}: an MCAP file, but not a fmu-gearbox run log: no /fmu/<instance> "
                                  f"channel of FMU outputs ({self.what_it_has()}); `fmu-gearbox run` writes run logs")
 

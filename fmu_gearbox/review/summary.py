@@ -821,8 +821,11 @@ def summarize(log: RunLog, t_from: float | None = None, t_to: float | None = Non
     ``instances``; ``run`` says which file, system and window; ``note`` is set for a truncated file."""
     boxes = log.gearboxes()
     if not boxes:
-        raise GearboxError(f"{log.path}: no PlanetaryGearbox instance in this log (instances: "
-                           f"{', '.join(log.instances()) or 'none'})")
+        seen = ", ".join(log.instances()) or "none"
+        if log.note:   # a torn file: the gearbox's channel may simply lie past the cut
+            raise GearboxError(f"{log.path}: not a finished MCAP file, cut off before any PlanetaryGearbox "
+                               f"data (instances before the cut: {seen}); nothing of the gearbox to summarize")
+        raise GearboxError(f"{log.path}: no PlanetaryGearbox instance in this log (instances: {seen})")
     a, b = window_ns(t_from, t_to)
     per = {name: summarize_gearbox(log, name, info, a, b) for name, info in boxes.items()}
     first = next(iter(per))

@@ -46,6 +46,10 @@ CASES = [
     ("params-binary-file", "params {damaged_toml}", [("not a text (UTF-8) file", "damaged.toml")]),
     ("kinematics-nan-speed", "kinematics peng2022-loop --speed-rpm nan", [("argument --speed-rpm", "'nan'")]),
     ("kinematics-word-speed", "kinematics peng2022-loop --speed-rpm fast", [("argument --speed-rpm", "'fast'")]),
+    ("params-folder", "params {dir}", [("{dir}: is a folder", "gear-set file")]),
+    ("params-empty-file", "params {empty}", [("{empty}: the file is empty",)]),
+    ("kinematics-overflowing-power", "kinematics peng2022-loop --speed-rpm 1e300 --output-torque-Nm 1e300",
+     [("power_W overflows", "--speed-rpm 1e+300")]),
     ("kinematics-negative-torque", "kinematics peng2022-loop --speed-rpm 100 --output-torque-Nm -5",
      ["argument --output-torque-Nm: must be a finite number >= 0"]),
     ("modal-inf-speed", "modal peng2022-loop --carrier-speed-rpm inf", [("argument --carrier-speed-rpm", "'inf'")]),
@@ -225,6 +229,18 @@ CASES = [
     ("validate-unknown-seed", "validate --seed 005", ["argument --seed: invalid choice: '005'"]),
     ("validate-out-suffix", "validate --out {tmp}/report.txt", ["--out {tmp}/report.txt: the file name must end in .md"]),
     ("validate-out-through-file", "validate --out {file}/v.md", ["{file} is a file, not a folder"]),
+    # guard rails a stranger's review found (2026-12-25)
+    ("simulate-profile-error-beyond-any-tooth", "simulate peng2022-loop --speed-rpm 3000 --output-torque-Nm 100 --duration 0.001 --set mesh.sun_planet.profile_error_um=[1e9]",
+     [("profile_error_um[0]", "must be <= 1000")]),
+    ("simulate-housing-folder", "simulate peng2022-loop --speed-rpm 3000 --output-torque-Nm 100 --duration 0.001 --housing {dir}", [("{dir}: is a folder", ".npz")]),
+    ("simulate-crown-drop-without-crown", "simulate eecs-row1 --3d --speed-rpm 3000 --output-torque-Nm 100 --duration 0.001 --set three_d.planet.roller_slices=4 "
+     "--set planet.rollers=12 --set planet.roller_contact_stiffness=2e9 --set three_d.planet.roller_law=line_contact "
+     "--set three_d.planet.roller_crown_drop_um=5",
+     [("roller_crown_drop_um = 5", "roller_crown is 'none'")]),
+    ("modal-ring-modes-beyond-bound", "modal peng2022-loop --elastic-ring --ring-modes 100000",
+     [("--ring-modes", "at most 400")]),
+    ("review-summary-torn-before-any-channel", "review summary {torn}", [("{torn}: a run log of fmu-gearbox cut off "
+                                                                          "before its first FMU channel",)]),
     # demo
     ("demo-nan-stop", "demo --stop-time nan", ["argument --stop-time"]),
     ("demo-out-is-file", "demo --out {file} --no-cosim", ["--out {file}: is a file, not a folder"]),
@@ -240,6 +256,7 @@ def places(tmp_path_factory):
     shutil.copytree(ROOT / "systems" / "helicopter_loop", root / "systems" / "helicopter_loop")
     log, _, _ = write_log(root, name="run.mcap", n_steps=300)
     (root / "empty.mcap").write_bytes(b"")
+    (root / "torn.mcap").write_bytes(Path(log).read_bytes()[:120])   # a run killed before its gearbox's channel
     _foreign_mcap(root / "foreign.mcap")
     (root / "text.mcap").write_text("hello world\n" * 10)
     (root / "random.mcap").write_bytes(bytes(range(256)) * 4)
@@ -258,6 +275,7 @@ def places(tmp_path_factory):
     for name, text in SPECS.items():
         (root / f"spec_{name}.toml").write_text(text)
     return {"sys": str(root / "systems" / "helicopter_loop"), "bogus_sys": str(bogus), "log": str(log), "empty": str(root / "empty.mcap"),
+            "torn": str(root / "torn.mcap"),
             "foreign": str(root / "foreign.mcap"),
             "text": str(root / "text.mcap"), "random": str(root / "random.mcap"),
             "damaged_toml": str(root / "damaged.toml"), "text_ssp": str(root / "text.ssp"), "file": str(root / "plain.txt"), "dir": str(root / "folder"),

@@ -117,6 +117,9 @@ def _roller_law_problems(p, stage) -> list[str]:
                 f"roller_contact_stiffness, uncrowned)" for key in LINE_CONTACT_KEYS if key in given]
     if body.roller_slices < 1:
         return [f"{where} roller_law = 'line_contact': needs roller_slices >= 1 (the laminae carry the law)"]
+    if "roller_crown_drop_um" in given and given.get("roller_crown", "none") == "none":
+        return [f"{where} roller_crown_drop_um = {given['roller_crown_drop_um']!r}: the size of a crown, but "
+                f"roller_crown is 'none' (set roller_crown = 'circular' or 'logarithmic')"]
     if body.share_a not in (0.0, 0.5, 1.0):
         return [f"{where} roller_law = 'line_contact': bearing_a_share = {body.share_a:g}: each station is a whole "
                 f"row of rollers of roller_length_mm, so 0.5 (two rows) or 1 or 0 (one row, at A or at B)"]
