@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
-from ..errors import did_you_mean  # noqa: F401 - re-exported: schema.did_you_mean is imported by others
+from ..errors import closest, did_you_mean  # noqa: F401 - did_you_mean re-exported: schema.did_you_mean is imported by others
 
 # Value kinds a Field can take.
 INT = "int"
@@ -146,13 +146,19 @@ def check_section(table: Any, section: Section, source: str) -> list[str]:
         return [f"{label}: must be a table, got {type(table).__name__} {table!r}"]
     fields = section.field_map()
     problems = []
+    misspelt = set()    # required keys an unknown key is the likely spelling of: one line, not two
     for key, value in table.items():
         if key not in fields:
-            problems.append(f"{label} {key}: unknown key{did_you_mean(key, list(fields))}")
+            close = closest(key, list(fields))
+            if close is not None and fields[close].required and close not in table:
+                misspelt.add(close)
+                problems.append(f"{label} {key}: unknown key (did you mean '{close}'? it is required and missing)")
+            else:
+                problems.append(f"{label} {key}: unknown key{did_you_mean(key, list(fields))}")
             continue
         problems.extend(check_value(value, fields[key], f"{label} {key}"))
     for f in section.fields:
-        if f.required and f.key not in table:
+        if f.required and f.key not in table and f.key not in misspelt:
             problems.append(f"{label} {f.key}: required key is missing ({f.description}, {f.unit})")
     for a, b in section.exclusive:
         if a in table and b in table:

@@ -231,6 +231,17 @@ def test_file_error_names_the_file(tmp_path):
     assert "sun_teeth: required key is missing" in str(info.value)
 
 
+def test_a_misspelt_required_key_is_one_problem_not_two(tmp_path):
+    f = tmp_path / "set.toml"
+    f.write_text('name = "x"\n[gearset]\nplanets = 3\nsun_teeh = 30\n')
+    with pytest.raises(ParameterError) as info:
+        load_gearset(str(f))
+    text = str(info.value)
+    assert "sun_teeh: unknown key (did you mean 'sun_teeth'? it is required and missing)" in text
+    assert "sun_teeth: required key is missing" not in text
+    assert "planet_teeth: required key is missing" in text    # the others still count
+
+
 def test_all_ten_presets_are_shipped_and_load():
     expected = {"peng2022-loop", "guo2014-pg-a", "guo2014-pg-b", "hdbt450", "eecs-row1", "eecs-row2",
                 "romax-f-stage1", "romax-f-stage2", "romax-nf-stage1", "romax-nf-stage2"}
