@@ -71,6 +71,7 @@ _PUBLIC = {
     "parameter_response": ("fmu_gearbox.physics.steady", "parameter_response"),
     "time_domain_response": ("fmu_gearbox.physics.steady", "time_domain_response"),
     "perturbation_growth": ("fmu_gearbox.physics.steady", "perturbation_growth"),
+    "switch_branch": ("fmu_gearbox.physics.steady", "switch_branch"),
     "SteadyOptions": ("fmu_gearbox.physics.steady", "SteadyOptions"),
     "SteadyState": ("fmu_gearbox.physics.steady", "SteadyState"),
     "FrequencyResponse": ("fmu_gearbox.physics.steady", "FrequencyResponse"),

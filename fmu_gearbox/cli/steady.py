@@ -17,7 +17,12 @@ modes' largest nodal diameter (set it with --set elastic_ring.nodal_diameters=J;
 and --housing FILE.npz (a flexible housing) as in `simulate` (docs/steady-state.md, "On the 3-D
 model and the flexible housing"; --floquet integrator is planar only).  --check-time-domain K
 integrates K speeds with the time-domain simulator (from the static equilibrium, as a run-up
-would) and draws them beside the curve.
+would) and draws them beside the curve.  --subharmonic K: solutions of K common periods (K = 2:
+period-doubled orbits; harmonics at multiples of 1 / (K T)).  --follow-period-doubling: at each
+period doubling of the curve the period-2T branch is switched to and followed by arclength (until
+it leaves the range or rejoins a T orbit), listed and drawn as a curve of its own ("<curve>,
+period-doubled from <value>", its mesh_periods doubled, other colours); where no 2T orbit is found
+the table says so.
 
 Output: a table per point (speed, mesh frequency, alternating RMS and peak of the loaded mesh
 forces of planet 1 [N], dynamic factor, contact loss, stability), the bifurcations; --json the
@@ -77,6 +82,12 @@ def add_arguments(p) -> None:
     p.add_argument("--sidebands", type=nonnegative_int, default=2, metavar="J",
                    help="carrier-rate sidebands of each mesh harmonic when the common period is longer than a "
                         "mesh period [-]")
+    p.add_argument("--subharmonic", default="1", metavar="K",
+                   help="solutions of K common periods (harmonics at multiples of 1 / (K T); K = 2: the period-doubled "
+                        "orbits) [-] [default: 1]")
+    p.add_argument("--follow-period-doubling", action="store_true",
+                   help="at each period doubling of the curve switch to the period-2T branch and follow it "
+                        "(docs/steady-state.md, \"Subharmonic orbits\")")
     p.add_argument("--floquet", choices=("sampled", "integrator"), default="sampled",
                    help="monodromy from the sampled Jacobians (fast) or from the compiled stepper (4 n_q RK4 runs a "
                         "point: right where teeth re-enter contact with speed; docs/steady-state.md)")
@@ -143,6 +154,21 @@ def parse_vary(text: str, default_points: int) -> tuple[str, float, float, int]:
     return key, a, b, n
 
 
+def parse_subharmonic(text: str) -> int:
+    """--subharmonic K -> K (an integer >= 1); ParameterError naming the option."""
+    from ..physics.steady.api import MAX_SUBHARMONIC
+
+    try:
+        k = int(str(text).strip())
+    except ValueError:
+        raise ParameterError(f"--subharmonic {text!r}: must be an integer between 1 and {MAX_SUBHARMONIC} "
+                             f"(common periods in the solution's period)") from None
+    if not 1 <= k <= MAX_SUBHARMONIC:
+        raise ParameterError(f"--subharmonic {text!r}: must be an integer between 1 and {MAX_SUBHARMONIC} "
+                             f"(common periods in the solution's period)")
+    return k
+
+
 def run(args) -> int:
     import numpy as np
 
@@ -153,7 +179,7 @@ def run(args) -> int:
         return _run_vary(args)
     a, b, n = parse_range(args.speed_rpm, 100 if args.method == "arclength" else 50)
     options = SteadyOptions(harmonics=args.harmonics, samples=args.samples, sidebands=args.sidebands,
-                            floquet=args.floquet)
+                            floquet=args.floquet, subharmonic=parse_subharmonic(args.subharmonic))
     _check_options(options)
     if args.png:
         from ..outputs import output_file
@@ -162,18 +188,22 @@ def run(args) -> int:
     common = dict(input_member=args.input, fixed_member=args.fixed, gravity=args.gravity, **_model_options(args))
     bar = _bar(args, a, b)
     curves = []
+    follow = bool(args.follow_period_doubling)
     try:
         if args.method == "arclength":
             curves.append(("arclength", frequency_response(gs, (a, b), args.output_torque_Nm, options=options,
-                                                           method="arclength", points=n, progress=bar, **common)))
+                                                           method="arclength", points=n, progress=bar,
+                                                           follow_period_doubling=follow, **common)))
         else:
             speeds = list(np.linspace(a, b, n))
             curves.append(("up" if args.method == "updown" else "sweep",
                            frequency_response(gs, speeds, args.output_torque_Nm, options=options, method="sweep",
-                                              progress=bar, **common)))
+                                              progress=bar, follow_period_doubling=follow, **common)))
             if args.method == "updown":
                 curves.append(("down", frequency_response(gs, speeds[::-1], args.output_torque_Nm, options=options,
-                                                          method="sweep", progress=bar, **common)))
+                                                          method="sweep", progress=bar,
+                                                          follow_period_doubling=follow, **common)))
+        curves = with_branches(curves)
         checks = []
         for speed in (np.linspace(a, b, args.check_time_domain) if args.check_time_domain else []):
             checks.append(time_domain_response(gs, float(speed), args.output_torque_Nm,
@@ -189,13 +219,14 @@ def run(args) -> int:
         frequency_response_figure(curves, checks, args.metric, args.png, title=f"{gs.name}: {args.output_torque_Nm:g} N m")
     if args.json:
         print_json({"gearset": gs.name, "origin": gs.params.origin, "overrides": applied,
-                    "curves": {label: fr.to_dict() for label, fr in curves},
+                    "curves": {label: fr.to_dict(branches=False) for label, fr in curves},
                     "time_domain": [_td_dict(c) for c in checks], "png": args.png})
         return 0
     for note in curves[0][1].settings.get("notes", []):
         print(f"note: {note}", file=sys.stderr)
     for label, fr in curves:
         _print_curve(label, fr)
+    _print_branch_notes(curves)
     if checks:
         print("\ntime domain (from the static equilibrium):")
         print_table([(f"{c.speed_rpm:.6g}", float(c.alternating_rms_N[0, 0]), float(c.alternating_rms_N[1, 0]),
@@ -220,7 +251,7 @@ def _check_options(options) -> None:
         options.check()
     except ParameterError as exc:
         lines = [line for part in exc.args for line in (part if isinstance(part, list) else [str(part)])]
-        fields = ("harmonics", "samples", "sidebands", "floquet")
+        fields = ("harmonics", "samples", "sidebands", "floquet", "subharmonic")
         raise ParameterError([f"--{line}" if line.split(":", 1)[0] in fields else line for line in lines]) from None
 
 
@@ -243,7 +274,7 @@ def _run_vary(args) -> int:
     if args.check_time_domain:
         raise ParameterError("--check-time-domain: not with --vary (time-domain points are per speed)")
     options = SteadyOptions(harmonics=args.harmonics, samples=args.samples, sidebands=args.sidebands,
-                            floquet=args.floquet)
+                            floquet=args.floquet, subharmonic=parse_subharmonic(args.subharmonic))
     _check_options(options)
     if args.png:
         from ..outputs import output_file
@@ -256,6 +287,7 @@ def _run_vary(args) -> int:
             load_gearset(gs, {key: value}, label="{source} with --vary", where=lambda _k: f"--vary {args.vary!r}: ")
     common = dict(input_member=args.input, fixed_member=args.fixed, gravity=args.gravity, **_model_options(args))
     curves = []
+    common["follow_period_doubling"] = bool(args.follow_period_doubling)
     if args.method == "arclength":
         curves.append(("arclength", parameter_response(gs, key, (a, b), speed, args.output_torque_Nm, options=options,
                                                        points=n, **common)))
@@ -267,17 +299,41 @@ def _run_vary(args) -> int:
         if args.method == "updown":
             curves.append(("down", parameter_response(gs, key, values[::-1], speed, args.output_torque_Nm,
                                                       options=options, method="sweep", **common)))
+    curves = with_branches(curves)
     if args.png:
         frequency_response_figure(curves, [], args.metric, args.png, title=f"{gs.name}: {speed:g} rpm", x_key=key)
     if args.json:
         print_json({"gearset": gs.name, "origin": gs.params.origin, "overrides": applied, "parameter": key,
-                    "curves": {label: fr.to_dict() for label, fr in curves}, "png": args.png})
+                    "curves": {label: fr.to_dict(branches=False) for label, fr in curves}, "png": args.png})
         return 0
     for label, fr in curves:
         _print_curve(label, fr, key)
+    _print_branch_notes(curves)
     if args.png:
         print(f"\npicture: {args.png}")
     return 0
+
+
+def with_branches(curves) -> list:
+    """The curves and after each the period-2T branches switched to at its period doublings
+    (FrequencyResponse.branches), labelled '<curve>, period-doubled from <value>': in the table, the
+    JSON's "curves" and the picture as curves of their own."""
+    out = []
+    for label, fr in curves:
+        out.append((label, fr))
+        for br in fr.branches:
+            a, b = br.settings["branch"]["from_parameter"]
+            out.append((f"{label}, period-doubled (2 T) from {0.5 * (a + b):.6g}", br))
+    return out
+
+
+def _print_branch_notes(curves) -> None:
+    notes = [note for _, fr in curves for note in fr.branch_notes]
+    if notes:
+        print("period doubling, branch switching:")
+        for note in notes:
+            print(f"  {note}")
+        print()
 
 
 def _td_dict(c) -> dict:
@@ -289,7 +345,12 @@ def _td_dict(c) -> dict:
 
 def _print_curve(label, fr, key: str | None = None) -> None:
     s = fr.settings
-    print(f"{label}: {len(fr.points)} periodic solutions, {s['harmonics']} mesh harmonics "
+    sub = s.get("subharmonic", 1)
+    br = s.get("branch")
+    print(f"{label}: {len(fr.points)} periodic solutions"
+          + (f" of period {sub} T ({s['mesh_periods_per_period']} mesh periods)" if sub > 1 else "")
+          + (f", found {br['start']} at {br['start_parameter']:.6g}, {br['ended']}" if br else "")
+          + f", {s['harmonics']} mesh harmonics "
           f"({len(s['harmonic_indices'])} indices, {s['samples']} samples per period of "
           f"{s['mesh_periods_per_period']} mesh period{'s' if s['mesh_periods_per_period'] > 1 else ''})"
           + (f"; stopped: {fr.stopped}" if fr.stopped else "")
@@ -362,6 +423,8 @@ def _bar(args, a, b):
 # -- the picture ----------------------------------------------------------------------------------
 
 _COLOURS = {"sun_planet": "#0072B2", "ring_planet": "#D55E00"}
+# a subharmonic (period-doubled) curve's colours: its own, beside the T curve's
+_SUB_COLOURS = {"sun_planet": "#009E73", "ring_planet": "#CC79A7"}
 _STYLE = {"arclength": "-", "sweep": "-", "up": "-", "down": "--"}
 
 
@@ -417,12 +480,15 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
         f = fr.parameter if x_key else fr.mesh_frequency_Hz
         stable = fr.stable
         graze = np.array([bool(getattr(p, "grazing", False)) for p in fr.points])
+        sub = fr.settings.get("subharmonic", 1)
         for m in meshes:
             y = np.array([_metric(p, metric, m) for p in fr.points])
-            colour = _COLOURS[names[m]]
+            colour = (_SUB_COLOURS if sub > 1 else _COLOURS)[names[m]]
             name = "dynamic factor" if metric == "dynamic-factor" else names[m].replace("_", "-")
             if len(curves) > 1:
                 name = f"{name}, {label}"
+            if sub > 1 and "period-doubled" not in label:
+                name = f"{name} (period {sub} T)"
             labelled = set()
             # the lines before the points alone between gaps: the legend shows a line where there is one
             for j, k, st in sorted(_stretches(stable, fr.gaps()), key=lambda r: r[0] == r[1]):

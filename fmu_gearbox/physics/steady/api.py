@@ -37,6 +37,7 @@ DEFAULT_HARMONICS = 8
 SAMPLES_PER_HARMONIC = 8      # N = 8 x the highest index: the nonsmooth contact forces need more than 4
 FLOQUET_GROUP = 9             # samples of constant contact state the monodromy holds at their middle one,
 FLOQUET_MESH_SAMPLES = 11     # ... or fewer, to keep 11 a mesh period (Problem._sampled_floquet)
+MAX_SUBHARMONIC = 16          # SteadyOptions.subharmonic: the basis and samples grow k-fold
 
 
 @dataclass(frozen=True)
@@ -52,7 +53,12 @@ class SteadyOptions:
     of ``floquet_steps`` RK4 steps of the compiled stepper per period, 4 n_q runs: a second opinion
     on smooth orbits; at contact changes its perturbation shifts the crossing by less than one of
     its steps, so there it misjudges the jump unless the steps are many more --
-    docs/steady-state.md "Where the sampled monodromy is not enough")."""
+    docs/steady-state.md "Where the sampled monodromy is not enough").  ``subharmonic``: k >= 1,
+    the solution's period as a multiple of the common period T (harmonics at multiples of
+    1 / (k T), harmonics.harmonic_set; the samples, given or by default, k times those of T, at the
+    same instants): k = 2 is the period-doubled orbit a multiplier through -1 creates (its
+    statistics and Floquet multipliers are over k T; a T-periodic orbit's are the k-th powers of
+    its own, docs/steady-state.md "Subharmonic orbits")."""
 
     harmonics: int = DEFAULT_HARMONICS
     sidebands: int = 2
@@ -61,9 +67,14 @@ class SteadyOptions:
     max_iter: int = 40
     floquet: str = "sampled"
     floquet_steps: int = 2048
+    subharmonic: int = 1
 
     def check(self) -> None:
         problems = []
+        v = self.subharmonic
+        if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and 1 <= v <= MAX_SUBHARMONIC):
+            problems.append(f"subharmonic: must be an integer between 1 and {MAX_SUBHARMONIC} (common periods in "
+                            f"the solution's period), got {v!r}")
         for name, low in (("harmonics", 1), ("sidebands", 0)):
             v = getattr(self, name)
             if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and low <= v <= 400):
@@ -165,7 +176,10 @@ class FrequencyResponse:
     sweep reached over a subdivided step ({"parameter", "intermediate": the values solved on the
     way, not points}); ``swept_back``: where the sweep's first value did not converge, the values
     before the first one that did, reached by sweeping backwards from it (sweep.sweep_values: a
-    down-sweep there, within an up-sweep)."""
+    down-sweep there, within an up-sweep); ``branches``: the period-2T branches switched to at its
+    period doublings (FrequencyResponse each, its points' ``periods`` doubled, ``settings["branch"]``
+    where it was born, how it was found and where it ended: switch_branch), ``branch_notes``: the
+    period doublings where no 2T orbit distinct from the T one was found, in words."""
 
     points: list
     method: str
@@ -174,6 +188,13 @@ class FrequencyResponse:
     not_converged: list = field(default_factory=list)
     subdivided: list = field(default_factory=list)
     swept_back: list = field(default_factory=list)
+    # the period-doubled branches switched to at its period doublings (switch_branch;
+    # frequency_response(follow_period_doubling=True)), and what was not found, in words
+    branches: list = field(default_factory=list)
+    branch_notes: list = field(default_factory=list)
+    _problem: object = field(default=None, repr=False)
+    _range: tuple = field(default=(), repr=False)
+    _points: int = field(default=100, repr=False)
 
     def gaps(self) -> list[int]:
         """For each of ``not_converged``, the index of the first point after it (len(points) at
@@ -241,11 +262,16 @@ class FrequencyResponse:
                             "mesh_frequency_Hz": 0.5 * (a.mesh_frequency_Hz + b.mesh_frequency_Hz), "kind": kind})
         return out
 
-    def to_dict(self) -> dict:
+    def to_dict(self, branches: bool = True) -> dict:
+        """JSON-able; ``branches``: the period-2T branches nested (the command lists them as curves
+        of their own instead: only the notes then)."""
+        nested = {"period_doubling_branches": [b.to_dict() for b in self.branches]} if branches else {}
         return {"settings": self.settings, "method": self.method, "stopped": self.stopped,
                 "not_converged": [f.to_dict() for f in self.not_converged], "subdivided": self.subdivided,
                 "swept_back": self.swept_back,
-                "bifurcations": self.bifurcations, "points": [p.to_dict() for p in self.points]}
+                "bifurcations": self.bifurcations, "points": [p.to_dict() for p in self.points],
+                **({**nested, "period_doubling_notes": list(self.branch_notes)}
+                   if self.branches or self.branch_notes else {})}
 
 
 # -- building the problem ---------------------------------------------------------------------------
@@ -276,6 +302,7 @@ class Problem:
         """``sim``: a Simulator (the parameter is its speed) or a keyed.KeyedGearSystem."""
         options.check()
         self.options = options
+        self.source = sim
         self.system = sim if hasattr(sim, "at") and not hasattr(sim, "gearset") else GearSystem(sim)
         ref = getattr(self.system, "ref", self.system)
         if options.floquet == "integrator" and getattr(ref, "model", None) is not None:
@@ -295,16 +322,40 @@ class Problem:
                                  f"diameters{housing}, which need at least {needed} sidebands of the ring's "
                                  f"pass rate, got {options.sidebands} (raise --sidebands, or lower "
                                  f"elastic_ring.nodal_diameters: each sideband adds 2 (2 H + 1) basis functions)")
-        k = harmonic_set(options.harmonics, self.system.periods, options.sidebands)
+        sub = int(options.subharmonic)
+        common = self.system.periods
+        k = harmonic_set(options.harmonics, common, options.sidebands)
         # 8 samples per highest harmonic for one mesh period; 4 for a long common period, whose
         # sidebands are smooth (gravity) while the Jacobian's cost grows with N x n_basis^2
-        per = SAMPLES_PER_HARMONIC if self.system.periods == 1 else SAMPLES_PER_HARMONIC // 2
+        per = SAMPLES_PER_HARMONIC if common == 1 else SAMPLES_PER_HARMONIC // 2
         samples = options.samples or per * int(k[-1]) + 8
         if samples <= 2 * int(k[-1]):
             raise ParameterError(f"samples: must be more than twice the highest harmonic index {int(k[-1])} "
                                  f"(the common period is {self.system.periods} mesh periods), got {samples}")
+        if sub > 1:
+            # the period k T: indices at multiples of 1 / (k T), and k times the samples -- the
+            # same instants as T's repeated k times, so that a T-periodic orbit solves the k T
+            # balance exactly (its residual and Jacobians at the samples are T's)
+            k = harmonic_set(options.harmonics, common, options.sidebands, sub)
+            samples *= sub
+            self.system.set_subharmonic(sub)
+        self.subharmonic = sub
         self.basis = Basis.make(k, samples)
         self.hb = HarmonicBalance(self.system, self.basis)
+
+    def multiple(self, factor: int = 2) -> Problem:
+        """The same set-up for solutions of ``factor`` times this one's period (the period-doubled
+        orbit's problem: SteadyOptions.subharmonic x factor), on a model of its own."""
+        opts = dataclasses.replace(self.options, subharmonic=self.subharmonic * int(factor))
+        src = self.source
+        if hasattr(src, "build"):
+            from .keyed import KeyedGearSystem
+
+            src = KeyedGearSystem(src.build, self.p0, src.name)
+        out = Problem(src, opts)
+        if hasattr(self, "p0"):
+            out.p0 = self.p0
+        return out
 
     def record(self, z, lin, p, iterations, converged) -> SteadyState:
         g, speed = self.system.at(p), self.system.speed_of(p)
@@ -533,7 +584,7 @@ def frequency_response(gearset, speeds_rpm: Sequence[float], output_torque_Nm: f
                        overrides: Mapping | None = None, options: SteadyOptions | None = None,
                        method: str = "arclength", points: int = 100, max_points: int | None = None,
                        progress: Callable[[float], None] | None = None, three_d: bool = False,
-                       housing=None) -> FrequencyResponse:
+                       housing=None, follow_period_doubling: bool = False) -> FrequencyResponse:
     """The periodic solutions over the input speed (``three_d``, ``housing``: as steady_state's).
 
     ``method='arclength'``: ``speeds_rpm`` = (start, end); pseudo-arclength continuation from
@@ -547,10 +598,17 @@ def frequency_response(gearset, speeds_rpm: Sequence[float], output_torque_Nm: f
     (``not_converged``; a first one too: the curve starts at the first speed that converges, the
     speeds before it swept backwards from there, ``swept_back``), and the arclength curve resumes a
     step ahead of a stop, the stretch between a gap (resume.py); SimulationError only where no
-    speed converges.  ``progress(speed_rpm)`` is called after each point."""
+    speed converges.  ``progress(speed_rpm)`` is called after each point.
+    ``follow_period_doubling``: at each period doubling of the curve the 2T branch is switched to
+    and followed (switch_branch; ``branches``, and ``branch_notes`` where none was found)."""
     with single_blas_thread():
-        return _frequency_response(gearset, speeds_rpm, output_torque_Nm, input_member, fixed_member, gravity,
-                                   overrides, options, method, points, max_points, progress, three_d, housing)
+        fr = _frequency_response(gearset, speeds_rpm, output_torque_Nm, input_member, fixed_member, gravity,
+                                 overrides, options, method, points, max_points, progress, three_d, housing)
+        if _flag("follow_period_doubling", follow_period_doubling):
+            from .switching import follow_period_doublings
+
+            follow_period_doublings(fr)
+        return fr
 
 
 def _frequency_response(gearset, speeds_rpm, output_torque_Nm, input_member, fixed_member, gravity, overrides,
@@ -590,7 +648,7 @@ def _settings(prob, input_member, fixed_member, output_torque_Nm, gravity, overr
             "gravity": gravity if isinstance(gravity, str) else list(gravity),
             "overrides": dict(overrides or {}), "harmonics": options.harmonics, "sidebands": options.sidebands,
             "harmonic_indices": prob.basis.k.tolist(), "samples": prob.basis.samples,
-            "mesh_periods_per_period": prob.system.periods,
+            "mesh_periods_per_period": prob.system.periods, "subharmonic": prob.subharmonic,
             "excitations": [{"name": n, "rate_per_mesh_frequency": r} for n, r in prob.system.rates],
             "notes": (["a stepped (rectangular) mesh-stiffness wave: its harmonic series converges slowly (Gibbs); "
                        "a Fourier or trapezoidal wave, or the time domain, for its peaks (docs/steady-state.md)"]
@@ -600,10 +658,14 @@ def _settings(prob, input_member, fixed_member, output_torque_Nm, gravity, overr
 def _curve(prob, values, method, points, max_points, progress, settings, unit) -> FrequencyResponse:
     """The continuation from values[0]: a sweep over the values, or arclength to values[1]."""
     if method == "sweep":
-        return _sweep(prob, values, progress, settings, unit)
-    got = arclength_curve(prob, values[0], values[1], points=points, max_points=max_points or 20 * points,
-                          progress=progress, name=settings["parameter"], unit=unit)
-    return FrequencyResponse(got.points, "arclength", got.stopped, settings, got.failures)
+        fr = _sweep(prob, values, progress, settings, unit)
+    else:
+        got = arclength_curve(prob, values[0], values[1], points=points, max_points=max_points or 20 * points,
+                              progress=progress, name=settings["parameter"], unit=unit)
+        fr = FrequencyResponse(got.points, "arclength", got.stopped, settings, got.failures)
+    fr._problem, fr._range = prob, (min(values), max(values))
+    fr._points = points if method == "arclength" else max(len(values) - 1, 2)
+    return fr
 
 
 def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: float, output_torque_Nm: float,
@@ -611,13 +673,13 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
                        overrides: Mapping | None = None, options: SteadyOptions | None = None,
                        method: str = "arclength", points: int = 50, max_points: int | None = None,
                        progress: Callable[[float], None] | None = None, three_d: bool = False,
-                       housing=None) -> FrequencyResponse:
+                       housing=None, follow_period_doubling: bool = False) -> FrequencyResponse:
     """The periodic solutions at one speed over a parameter (``three_d``, ``housing``: as
     steady_state's): ``key`` = 'output_torque_Nm' or a
     numeric gear-set key ('mesh.sun_planet.backlash_um', 'carrier.bearing_clearance_um', ...);
     ``values`` as frequency_response's speeds (arclength: (start, end); sweep: the values in
     order).  The model is rebuilt for each value (keyed.py); each point's ``parameter`` is its
-    value."""
+    value.  ``follow_period_doubling``: as frequency_response's."""
     with single_blas_thread():
         options = _options(options)
         if method not in ("arclength", "sweep"):
@@ -647,7 +709,12 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
         prob.p0 = vals[0]
         settings = _settings(prob, input_member, fixed_member, output_torque_Nm, gravity, overrides, options)
         settings.update({"parameter": key, "speed_rpm": speed})
-        return _curve(prob, vals, method, points, max_points, progress, settings, "")
+        fr = _curve(prob, vals, method, points, max_points, progress, settings, "")
+        if _flag("follow_period_doubling", follow_period_doubling):
+            from .switching import follow_period_doublings
+
+            follow_period_doublings(fr)
+        return fr
 
 
 def _sweep(prob: Problem, values, progress, settings, unit) -> FrequencyResponse:
@@ -670,7 +737,9 @@ class TimeDomainResponse:
     """Statistics of a Simulator run at one speed over its last common period, after
     ``transient_periods`` mesh periods (the same statistics as SteadyState, 2 x N arrays [N]);
     ``periodic``: the last two common periods' peaks agree to ``periodic_tol`` (relative) --
-    the run has settled on a periodic orbit of that period."""
+    the run has settled on a periodic orbit of that period; ``windows_N`` (2 x steps x 2N): the
+    loaded mesh forces over those two windows, sun-planet 1..N then ring-planet 1..N [N] (a
+    period-doubled orbit's check: with ``periods`` = 2 M the windows agree, their halves do not)."""
 
     speed_rpm: float
     mean_N: np.ndarray
@@ -680,6 +749,7 @@ class TimeDomainResponse:
     min_N: np.ndarray
     periodic: bool
     steps: int
+    windows_N: np.ndarray | None = field(default=None, repr=False)
 
 
 def time_domain_response(gearset, speed_rpm: float, output_torque_Nm: float, *, input_member: str = "sun",
@@ -732,4 +802,4 @@ def time_domain_response(gearset, speed_rpm: float, output_torque_Nm: float, *, 
     periodic = bool(np.max(np.abs(peak - peak0)) <= periodic_tol * scale)
     return TimeDomainResponse(float(speed_rpm), per_mesh(F.mean(axis=0)), per_mesh(np.sqrt(np.mean(F ** 2, axis=0))),
                               per_mesh(F.std(axis=0)), per_mesh(peak), per_mesh(F.min(axis=0)), periodic,
-                              sim.steps_taken)
+                              sim.steps_taken, np.array([F0, F]) if len(F0) == len(F) else None)

@@ -75,6 +75,7 @@ class Point:
 class Branch:
     points: list = field(default_factory=list)
     stopped: str = ""            # why the continuation ended before p_end ("" when it got there)
+    ended: str = ""              # why the caller's ``stop`` ended it ("" when it did not)
 
 
 def jacobian_jump(hb: HarmonicBalance, lin_a: Linearisation, lin_b: Linearisation) -> float:
@@ -138,13 +139,16 @@ def _tangent(Jy: np.ndarray, previous: np.ndarray | None) -> tuple[np.ndarray, F
 def continue_branch(hb: HarmonicBalance, z0: np.ndarray, p0: float, p_end: float, *, ds: float,
                     ds_max: float, ds_min: float | None = None, max_dp: float | None = None,
                     max_points: int = 2000, tol: float = 1e-9, max_corrector: int = 12,
-                    progress: Callable[[float], None] | None = None, p_scale: float | None = None) -> Branch:
+                    progress: Callable[[float], None] | None = None, p_scale: float | None = None,
+                    stop: Callable[[Point, Point], str] | None = None, orient: np.ndarray | None = None) -> Branch:
     """Follow the solution branch through (z0, p0) (converged) towards p_end.  ds: first step in
     the scaled unknowns (z, and s = (p - p0) / p_scale, p_scale by default |p_end - p0|: the
     parameter range is 1 -- a branch resumed inside the range keeps the whole range's, so its
     steps are those of the rest of the curve); ds_max bounds it; ``max_dp`` bounds the
     parameter's share of a step (as a fraction of p_scale), so a flat curve still gets its
-    points."""
+    points.  ``stop(previous point, new point)``: a reason to end the branch there ('' to go on;
+    ``ended``), the new point dropped; ``orient``: the first tangent points along it (in (z, s))
+    instead of towards p_end (branching.py: away from the orbit a branch was switched from)."""
     p_scale = abs(p_end - p0) if p_scale is None else float(p_scale)
     if p_scale == 0.0 or p_end == p0:
         raise SimulationError("continuation: the parameter range is empty")
@@ -156,7 +160,7 @@ def continue_branch(hb: HarmonicBalance, z0: np.ndarray, p0: float, p_end: float
     y = np.append(z0, 0.0)
     Jy = _bordered_jacobian(hb, z0, p0, lin, p_scale, dp)
     t, factor = _tangent(Jy, None)
-    if t[-1] * direction < 0:
+    if (t[-1] * direction if orient is None else float(t @ orient)) < 0:
         t = -t
     kept = (factor, lin.Jx, lin.Jv) if factor is not None and lin.Jx is not None else None
     rejected_turn = None      # (angle, ds) of the last step retried for its tangent's turn
@@ -232,6 +236,12 @@ def continue_branch(hb: HarmonicBalance, z0: np.ndarray, p0: float, p_end: float
         kept = (factor, lin_new.Jx, lin_new.Jv) if factor is not None and lin_new.Jx is not None else None
         y = y_new
         branch.points.append(Point(y[:-1].copy(), p_new, lin_new, its))
+        if stop is not None:
+            why = stop(branch.points[-2], branch.points[-1])
+            if why:
+                branch.points.pop()
+                branch.ended = why
+                break
         if progress is not None:
             progress(p_new)
         if (p_new - p_end) * direction >= 0.0:

@@ -184,7 +184,16 @@ class GearSystem(PeriodicSystem):
         # rigid-body rotation: no member held to a reference angle
         self.zero_modes = 0 if np.any(self.mode == L.MODE_COUPLED) else 1
         self.periods, self.rates = common_period(self)
+        # the common period in mesh periods; ``periods`` is the solution's (k of them: set_subharmonic)
+        self.common_periods, self.subharmonic = self.periods, 1
         self._fixed_args = None
+
+    def set_subharmonic(self, k: int) -> None:
+        """Solutions of k common periods (a period-doubled orbit: k = 2): ``period`` and
+        ``periods`` are then k times the common ones; the excitations are unchanged."""
+        self.subharmonic = int(k)
+        self.periods = self.common_periods * self.subharmonic
+        self._at_speed = None
 
     def _extended_scale(self, scale: np.ndarray, d_ref: float, P: np.ndarray) -> None:
         """The unknowns' scale of the balance model's coordinates, in place (after the planar
@@ -300,7 +309,9 @@ class GearSystem(PeriodicSystem):
             vn = self.v0 * self.ratio(p)
             U = self.inputs(p)
             hx = self.fd_relative_step * self.scale
-            hv = hx * (2.0 * np.pi / self.period(p))
+            # the velocity step from the common period (not a subharmonic solution's): the same
+            # Jacobians at the same states whatever the solution's period
+            hv = hx * (2.0 * np.pi * self.subharmonic / self.period(p))
             arrays = (vn, U, hx, hv)
             cached = (p, arrays, tuple(a.ctypes.data for a in arrays))
             self._at_speed = cached

@@ -22,22 +22,38 @@ import numpy as np
 from ...errors import ParameterError
 
 
-def harmonic_set(harmonics: int, periods: int = 1, sidebands: int = 0) -> np.ndarray:
+def harmonic_set(harmonics: int, periods: int = 1, sidebands: int = 0, subharmonic: int = 1) -> np.ndarray:
     """The harmonic indices of the common period T = ``periods`` base periods (a mesh period):
     every multiple i * periods (i = 0..harmonics) of the base frequency with ``sidebands``
     neighbours k = i * periods +- j (j <= sidebands) on each side -- the extended harmonic balance
     of Guo, Keller & Parker (2014): mesh harmonics with carrier-rate sidebands.  ``periods`` = 1
-    gives every index 0..harmonics."""
+    gives every index 0..harmonics.
+
+    ``subharmonic`` = k > 1: the indices of the period k T (multiples of 1 / (k T)): every index m of
+    the set above becomes k m, and its k - 1 neighbours on each side join it (k m + r, |r| < k), up
+    to k times the highest -- for one mesh period every index 0..k H, the same highest frequency.
+    A T-periodic response is the subset k m, so a solution of the period T is one of the period k T
+    (the subharmonic orbit a period doubling creates has its energy at the odd indices, k = 2)."""
     if not (isinstance(harmonics, (int, np.integer)) and harmonics >= 1):
         raise ParameterError(f"harmonics: must be an integer >= 1, got {harmonics!r}")
     if not (isinstance(periods, (int, np.integer)) and periods >= 1):
         raise ParameterError(f"periods: must be an integer >= 1 (base periods in the common period), got {periods!r}")
     if not (isinstance(sidebands, (int, np.integer)) and sidebands >= 0):
         raise ParameterError(f"sidebands: must be an integer >= 0, got {sidebands!r}")
+    if not (isinstance(subharmonic, (int, np.integer)) and not isinstance(subharmonic, bool) and subharmonic >= 1):
+        raise ParameterError(f"subharmonic: must be an integer >= 1 (common periods in the solution's period), "
+                             f"got {subharmonic!r}")
     if periods == 1:
-        return np.arange(harmonics + 1)
-    ks = {i * periods + j for i in range(harmonics + 1) for j in range(-sidebands, sidebands + 1)}
-    return np.array(sorted(k for k in ks if k >= 0))
+        base = np.arange(harmonics + 1)
+    else:
+        ks = {i * periods + j for i in range(harmonics + 1) for j in range(-sidebands, sidebands + 1)}
+        base = np.array(sorted(k for k in ks if k >= 0))
+    if subharmonic == 1:
+        return base
+    k = int(subharmonic)
+    top = k * int(base[-1])
+    ks = {k * int(m) + r for m in base for r in range(-(k - 1), k)}
+    return np.array(sorted(i for i in ks if 0 <= i <= top))
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ class KeyedGearSystem(PeriodicSystem):
     def __init__(self, build: Callable[[float], object], p0: float, name: str):
         self.build, self.name = build, name
         self._cache: OrderedDict = OrderedDict()
+        self.subharmonic = 1
         ref = self.at(p0)
         self.ref = ref
         self.n_dof, self.scale, self.zero_modes, self.periods = ref.n_dof, ref.scale, ref.zero_modes, ref.periods
@@ -38,6 +39,8 @@ class KeyedGearSystem(PeriodicSystem):
         g = self._cache.get(key)
         if g is None:
             g = GearSystem(self.build(key))
+            if self.subharmonic != 1:
+                g.set_subharmonic(self.subharmonic)
             if self._cache and g.periods != next(iter(self._cache.values())).periods:
                 raise ParameterError(f"{self.name} = {key:g}: the common period changes along the continuation "
                                      f"({g.periods} mesh periods instead of "
@@ -48,6 +51,13 @@ class KeyedGearSystem(PeriodicSystem):
         else:
             self._cache.move_to_end(key)
         return g
+
+    def set_subharmonic(self, k: int) -> None:
+        """Solutions of k common periods at every value (GearSystem.set_subharmonic)."""
+        self.subharmonic = int(k)
+        for g in self._cache.values():
+            g.set_subharmonic(k)
+        self.periods = self.ref.periods
 
     def speed_of(self, p: float) -> float:
         return self.at(p).p_ref

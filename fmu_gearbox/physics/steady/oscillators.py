@@ -115,3 +115,24 @@ class ContactDamperOscillator(BacklashOscillator):
     def forces(self, t, x, v, p):
         front, back = self.contact_force(t, x, v, p)
         return (self.fm + self.fa * np.cos(p * np.asarray(t, float)) - front + back)[:, None] - 2 * self.zeta * v
+
+
+class ParametricDuffingOscillator(PeriodicSystem):
+    """x'' + 2 zeta x' + (1 + eps cos(Omega t)) x + alpha x^3 = f cos(Omega t): a stiffness wave
+    at Omega (the mesh stiffness's caricature), a hardening cubic and a small forcing at the same
+    rate.  Near Omega = 2 (twice the natural frequency) the T-periodic response loses stability
+    by period doubling (the damped Mathieu equation's first tongue) and a 2T-periodic orbit
+    grows, bounded by the cubic: the test case of branch switching (branching.py)."""
+
+    n_dof = 1
+
+    def __init__(self, zeta=0.02, eps=0.4, alpha=0.5, force=0.02):
+        self.zeta, self.eps, self.alpha, self.force = zeta, eps, alpha, force
+        self.scale = np.array([max(abs(force), 1e-3)])
+
+    def period(self, p):
+        return 2.0 * np.pi / p
+
+    def forces(self, t, x, v, p):
+        c = np.cos(p * np.asarray(t, float))[:, None]
+        return self.force * c - 2.0 * self.zeta * v - (1.0 + self.eps * c) * x - self.alpha * x ** 3

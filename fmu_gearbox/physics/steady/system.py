@@ -61,3 +61,30 @@ class PeriodicSystem:
         Jx = np.transpose((F[:, 1:1 + n] - F[:, 1 + n:1 + 2 * n]) / (2.0 * hx)[None, :, None], (0, 2, 1))
         Jv = np.transpose((F[:, 1 + 2 * n:1 + 3 * n] - F[:, 1 + 3 * n:]) / (2.0 * hv)[None, :, None], (0, 2, 1))
         return f0, Jx, Jv
+
+
+class Subharmonic(PeriodicSystem):
+    """A system's solutions of k of its periods (a period-doubled orbit: k = 2): ``period`` is k
+    times the system's, everything else is the system's own (its forces, and its Jacobians with
+    the finite-difference steps of its own period).  For the small systems of oscillators.py; the
+    gear model sets it on itself (gear.GearSystem.set_subharmonic, SteadyOptions.subharmonic)."""
+
+    def __init__(self, system: PeriodicSystem, k: int):
+        if not (isinstance(k, (int, np.integer)) and not isinstance(k, bool) and k >= 1):
+            raise ValueError(f"subharmonic: must be an integer >= 1, got {k!r}")
+        self.inner, self.subharmonic = system, int(k)
+        self.n_dof, self.scale, self.zero_modes = system.n_dof, system.scale, system.zero_modes
+        self.fd_relative_step = system.fd_relative_step
+
+    def __getattr__(self, name):
+        # the rest (contact_state, compressions, ...) is the system's
+        return getattr(self.__dict__["inner"], name)
+
+    def period(self, p: float) -> float:
+        return self.subharmonic * self.inner.period(p)
+
+    def forces(self, t, x, v, p):
+        return self.inner.forces(t, x, v, p)
+
+    def jacobians(self, t, x, v, p, central: bool = True):
+        return self.inner.jacobians(t, x, v, p, central)

@@ -1,0 +1,163 @@
+"""The period-2T branch of a frequency-response (or parameter-response) curve at its period
+doublings, as records: ``switch_branch(curve, index)`` for one, ``follow_period_doublings(curve)``
+for all (frequency_response(follow_period_doubling=True)).  The numerics are branching.py's; this
+module makes the records (api.Problem on the doubled period: statistics, Floquet multipliers and
+``periods`` over 2T) and says in words where no 2T orbit was found."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from ...errors import ParameterError, SimulationError
+from .blas_threads import single_blas_thread
+from .branching import doubling_direction, embed, follow, odd_fraction, start_subharmonic
+from .resume import ARC_STEP
+
+MAX_BRANCH_POINTS = 20      # x the curve's points: the 2T branch's budget
+
+
+def _bracket(curve, index):
+    """(the point on the unstable side, the one on the stable side) of the stability change whose
+    first point on the new side is points[index]; ParameterError unless it is a period doubling."""
+    pts = curve.points
+    if not (isinstance(index, (int, np.integer)) and not isinstance(index, bool) and 1 <= index < len(pts)):
+        raise ParameterError(f"index: must be an integer between 1 and {len(pts) - 1} (the first point after a "
+                             f"stability change: curve.bifurcations[i]['index']), got {index!r}")
+    a, b = pts[index - 1], pts[index]
+    if a.stable == b.stable:
+        raise ParameterError(f"index {index}: the stability does not change between points {index - 1} and {index}")
+    unstable, stable = (b, a) if a.stable else (a, b)
+    if unstable.stability.kind != "period-doubling":
+        raise ParameterError(f"index {index}: the stability change at {unstable.parameter:.6g} is a "
+                             f"{unstable.stability.kind}, not a period doubling (a multiplier through -1)")
+    return unstable, stable
+
+
+def switch_branch(curve, index: int, max_points: int | None = None):
+    """The period-2T branch born at the period doubling between points index - 1 and index of
+    ``curve`` (a FrequencyResponse of frequency_response or parameter_response; ``index`` as in
+    curve.bifurcations): the T orbit of the point on the unstable side re-expressed on the 2T basis
+    plus a multiple of the Floquet eigenvector of the multiplier near -1, solved by Newton's method
+    there (both signs, growing multiples) or by the arclength corrector with the parameter free, then
+    followed by arclength until it leaves the curve's range or rejoins a T orbit
+    (docs/steady-state.md, "Subharmonic orbits").  A FrequencyResponse of 2T points (``periods``
+    doubled, multipliers over 2T); ``settings["branch"]``: where it was born, the multiplier, how
+    its first point was found, how it ended; ``max_points``: its budget (default 20 x the curve's
+    points).  SimulationError, in words, where no 2T orbit distinct from the T one is found."""
+    with single_blas_thread():
+        return _switch_branch(curve, index, max_points)
+
+
+class KnownBranch(SimulationError):
+    """The 2T orbit found at a period doubling lies on a branch already followed."""
+
+
+SAME_ORBIT = 5e-3    # statistics within this (relative) of an earlier branch's, interpolated: its orbit
+
+
+def _on_branch(rec, branch) -> float | None:
+    """The parameter of the stretch of ``branch`` (a FrequencyResponse of 2T points) whose orbit
+    ``rec`` is -- its alternating RMS, peak and min within SAME_ORBIT of the stretch's ends
+    interpolated to rec's parameter (statistics over 2T: the same for an orbit and its twin shifted
+    by T) -- or None."""
+    def stats(p):
+        return np.concatenate([p.alternating_rms_N.ravel(), p.peak_N.ravel(), p.min_N.ravel()])
+
+    mine = stats(rec)
+    size = max(float(np.max(np.abs(mine))), 1e-30)
+    for a, b in zip(branch.points, branch.points[1:]):
+        lo, hi = sorted((a.parameter, b.parameter))
+        if not lo <= rec.parameter <= hi:
+            continue
+        f = 0.0 if hi == lo else (rec.parameter - a.parameter) / (b.parameter - a.parameter)
+        there = (1.0 - f) * stats(a) + f * stats(b)
+        if float(np.max(np.abs(there - mine))) <= SAME_ORBIT * size:
+            return float(rec.parameter)
+    return None
+
+
+def _switch_branch(curve, index, max_points, known=()):
+    prob = getattr(curve, "_problem", None)
+    if prob is None:
+        raise ParameterError("curve: must be a FrequencyResponse made by frequency_response or parameter_response "
+                             "in this session (it keeps its problem)")
+    unstable, stable = _bracket(curve, index)
+    name = curve.settings.get("parameter", "speed_rpm")
+    unit = " rpm" if name == "speed_rpm" else ""
+    p = float(unstable.parameter)
+    lo, hi = curve._range
+    doubled = prob.multiple(2)
+    z1 = prob.hb.rescale(unstable.coefficients)
+    z_T = doubled.hb.rescale(embed(unstable.coefficients, prob.basis, doubled.basis))
+    w, mu = doubling_direction(prob.hb, z1, p, doubled.hb)
+    start, tried = start_subharmonic(doubled.hb, z_T, p, w, p_scale=abs(hi - lo), tol=prob.options.tol,
+                                     max_iter=prob.options.max_iter)
+    where = (f"the period doubling between {name} = {stable.parameter:.6g} and {unstable.parameter:.6g}{unit} "
+             f"(multiplier {mu.real:.4g} at {p:.6g}{unit})")
+    if start is None:
+        outcomes = sorted({o for _, _, o in tried})
+        raise SimulationError(f"no period-2T orbit distinct from the T orbit was found at {where}: Newton's method "
+                              f"at {p:.6g}{unit} and the arclength corrector from the T orbit plus +- "
+                              f"{len(tried) // 4} multiples of the Floquet eigenvector "
+                              f"({', '.join(outcomes)}) -- the T orbit itself, or no convergence"
+                              + ("; the point is grazing (its multipliers are not to be trusted)"
+                                 if unstable.grazing or stable.grazing else ""))
+    first = doubled.record(start.z, start.lin, start.p, 0, True)
+    for other in known:
+        if _on_branch(first, other) is not None:
+            a, b = other.settings["branch"]["from_parameter"]
+            raise KnownBranch(f"at {where} the 2T orbit found ({start.how}, at {start.p:.6g}{unit}) is that of the "
+                              f"2T branch born between {a:.6g} and {b:.6g}{unit}, already followed: not followed "
+                              f"again")
+    direction = 1.0 if unstable.parameter > stable.parameter else -1.0
+    points = curve._points
+    if max_points is None:
+        max_points = MAX_BRANCH_POINTS * points
+    if not (isinstance(max_points, (int, np.integer)) and not isinstance(max_points, bool) and max_points >= 1):
+        raise ParameterError(f"max_points: must be an integer >= 1, got {max_points!r}")
+    br = follow(doubled.hb, start, lo, hi, direction, points=points, max_points=int(max_points),
+                ds_max=ARC_STEP, tol=prob.options.tol)
+    records = [first]
+    records += [doubled.record(pt.z, pt.lin, pt.p, pt.iterations, True) for pt in br.points[1:]]
+    settings = copy.deepcopy(curve.settings)
+    settings.update({"harmonic_indices": doubled.basis.k.tolist(), "samples": doubled.basis.samples,
+                     "mesh_periods_per_period": doubled.system.periods, "subharmonic": doubled.subharmonic})
+    ended = br.ended or br.stopped or "reached the end of the range"
+    settings["branch"] = {"from_index": int(index), "from_parameter": [float(stable.parameter), p],
+                          "multiplier": mu.real, "start": start.how, "start_parameter": start.p,
+                          "odd_fraction_at_start": odd_fraction(start.z, doubled.hb), "ended": ended}
+    # the curve's own record type (api.FrequencyResponse: api imports this module, not back)
+    out = type(curve)(records, "arclength", br.stopped, settings)
+    out._problem, out._range, out._points = doubled, (lo, hi), points
+    return out
+
+
+def follow_period_doublings(curve) -> None:
+    """Every period doubling of ``curve`` switched to its 2T branch (switch_branch), in place:
+    ``curve.branches`` and, where none was found or the doubling lies on a branch already
+    followed (a band's other end, where the 2T branch rejoined), ``curve.branch_notes``."""
+    grid = abs(curve._range[1] - curve._range[0]) / max(curve._points, 1)
+    joined = []
+    for bif in curve.bifurcations:
+        i = bif["index"]
+        a, b = curve.points[i - 1], curve.points[i]
+        unstable = b if a.stable else a
+        if unstable.stability.kind != "period-doubling":
+            continue
+        lo, hi = sorted((a.parameter, b.parameter))
+        if any(lo - 2 * grid <= q <= hi + 2 * grid for q in joined):
+            curve.branch_notes.append(f"the period doubling at {bif['parameter']:.6g} is where the 2T branch of an "
+                                      f"earlier one rejoined: not followed again")
+            continue
+        try:
+            with single_blas_thread():
+                br = _switch_branch(curve, i, None, curve.branches)
+        except SimulationError as exc:
+            curve.branch_notes.append(str(exc))
+            continue
+        curve.branches.append(br)
+        ended = br.settings["branch"]["ended"]
+        if ended.startswith("rejoins a T orbit at "):
+            joined.append(float(ended.split(" at ")[1]))
