@@ -349,7 +349,7 @@ def _print_curve(label, fr, key: str | None = None) -> None:
     br = s.get("branch")
     print(f"{label}: {len(fr.points)} periodic solutions"
           + (f" of period {sub} T ({s['mesh_periods_per_period']} mesh periods)" if sub > 1 else "")
-          + (f", found {br['start']} at {br['start_parameter']:.6g}, {br['ended']}" if br else "")
+          + (f", found by {br['start']} at {br['start_parameter']:.6g}, {br['ended']}" if br else "")
           + f", {s['harmonics']} mesh harmonics "
           f"({len(s['harmonic_indices'])} indices, {s['samples']} samples per period of "
           f"{s['mesh_periods_per_period']} mesh period{'s' if s['mesh_periods_per_period'] > 1 else ''})"

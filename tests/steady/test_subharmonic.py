@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -235,6 +236,16 @@ def test_the_gear_2T_orbit_in_the_backlash_band_against_the_simulator(gear_curve
     # RMS and peak: the truncation at H = 8 with contact loss is 0.3-0.9 % (docs, Accuracy: harmonics)
     assert np.max(np.abs(td.alternating_rms_N - s.alternating_rms_N) / s.alternating_rms_N) < 0.015
     assert np.max(np.abs(td.peak_N - s.peak_N) / s.peak_N) < 0.015
+    # the known-branch test (follow_period_doublings): the orbit's twin a T later is the same orbit,
+    # one with half its subharmonic part is not
+    from fmu_gearbox.physics.steady.switching import _on_branch
+
+    odd = np.r_[False, np.repeat(np.asarray(s.harmonic_indices[1:]) % 2 == 1, 2)]
+    twin, half = s.coefficients.copy(), s.coefficients.copy()
+    twin[odd] *= -1.0
+    half[odd] *= 0.5
+    assert _on_branch(dataclasses.replace(s, coefficients=twin), br) == s.parameter
+    assert _on_branch(dataclasses.replace(s, coefficients=half), br) is None
 
 
 @pytest.mark.parametrize("value", ["0", "x", "2.5"])

@@ -167,8 +167,9 @@ def start_subharmonic(hb2: HarmonicBalance, z_T: np.ndarray, p: float, w: np.nda
                 frac = odd_fraction(z, hb2) if ok else 0.0
                 tried.append((how, sign * a, f"odd share {frac:.2g}" if ok else "not converged"))
                 if ok and frac >= DISTINCT:
-                    return Start(z, float(q), lin, f"{how} from the T orbit {'+' if sign > 0 else '-'} "
-                                                   f"{a:g} x its vibration along the eigenvector", tried), tried
+                    who = "Newton's method" if how == "newton" else "the arclength corrector"
+                    return Start(z, float(q), lin, f"{who} from the T orbit {'+' if sign > 0 else '-'} {a:g} x "
+                                                   f"its vibration along the Floquet eigenvector", tried), tried
     return None, tried
 
 

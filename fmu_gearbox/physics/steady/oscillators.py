@@ -3,7 +3,8 @@ multi-degree-of-freedom oscillator under harmonic forcing (closed form), a Duffi
 (a fold with an unstable middle branch) and a single-degree-of-freedom backlash (dead-zone)
 oscillator, the one-mesh caricature of a gear pair with backlash (Kahraman & Singh 1990), and
 that oscillator with the gear kernel's contact law (a damper only in contact, clamped: the
-saltation matrices' test case).  The
+saltation matrices' test case), and a parametrically excited Duffing oscillator (a period
+doubling and its 2T branch: branch switching's test case).  The
 parameter p of each is the forcing frequency Omega [rad/s]; the period is 2 pi / Omega."""
 
 from __future__ import annotations

@@ -54,25 +54,30 @@ class KnownBranch(SimulationError):
     """The 2T orbit found at a period doubling lies on a branch already followed."""
 
 
-SAME_ORBIT = 5e-3    # statistics within this (relative) of an earlier branch's, interpolated: its orbit
+SAME_ORBIT = 5e-3    # amplitude spectra within this (of the largest) of an earlier branch's, interpolated: its orbit
+
+
+def _spectrum(rec, scale) -> np.ndarray:
+    """Each coordinate's amplitude at each harmonic index, in the unknowns' scale: unchanged by a
+    shift of the orbit in time (a 2T orbit and its twin a T later have the same)."""
+    X = rec.coefficients / scale
+    return np.vstack([np.abs(X[:1]), np.hypot(X[1::2], X[2::2])])
 
 
 def _on_branch(rec, branch) -> float | None:
-    """The parameter of the stretch of ``branch`` (a FrequencyResponse of 2T points) whose orbit
-    ``rec`` is -- its alternating RMS, peak and min within SAME_ORBIT of the stretch's ends
-    interpolated to rec's parameter (statistics over 2T: the same for an orbit and its twin shifted
-    by T) -- or None."""
-    def stats(p):
-        return np.concatenate([p.alternating_rms_N.ravel(), p.peak_N.ravel(), p.min_N.ravel()])
-
-    mine = stats(rec)
-    size = max(float(np.max(np.abs(mine))), 1e-30)
+    """The parameter at which ``rec`` is an orbit of ``branch`` (a FrequencyResponse of 2T points
+    on the same basis) -- its amplitude spectrum within SAME_ORBIT of the largest amplitude of the
+    spectrum interpolated between two neighbouring points of the branch whose parameters bracket
+    rec's -- or None."""
+    scale = branch._problem.hb.scale
+    mine = _spectrum(rec, scale)
+    size = max(float(np.max(mine[1:])), 1e-30)
     for a, b in zip(branch.points, branch.points[1:]):
         lo, hi = sorted((a.parameter, b.parameter))
-        if not lo <= rec.parameter <= hi:
+        if not lo <= rec.parameter <= hi or a.coefficients.shape != rec.coefficients.shape:
             continue
         f = 0.0 if hi == lo else (rec.parameter - a.parameter) / (b.parameter - a.parameter)
-        there = (1.0 - f) * stats(a) + f * stats(b)
+        there = (1.0 - f) * _spectrum(a, scale) + f * _spectrum(b, scale)
         if float(np.max(np.abs(there - mine))) <= SAME_ORBIT * size:
             return float(rec.parameter)
     return None
