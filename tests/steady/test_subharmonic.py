@@ -145,6 +145,12 @@ def test_the_oscillator_2T_branch_is_born_where_the_multiplier_crosses_minus_one
     (p1, a1), (p2, a2) = (pts[2][0], amp[2]), (pts[3][0], amp[3])
     assert abs(p2 - a2 ** 2 * (p2 - p1) / (a2 ** 2 - a1 ** 2) - crossing) < 0.1 * STEP
     assert after.p - STEP <= crossing <= after.p
+    # followed back from a point further on, the branch rejoins the T orbit at the crossing
+    pt = got.points[12]
+    back = B.follow(hb2, B.Start(pt.z, pt.p, pt.lin, "a branch point"), LO, HI, -1.0, points=50, max_points=200,
+                    ds_max=0.5, away=False)
+    assert back.ended.startswith("rejoins a T orbit at ")
+    assert abs(float(back.ended.split(" at ")[1]) - crossing) < 0.1 * STEP
 
 
 def test_the_oscillator_2T_orbit_against_tight_integration(oscillator_branches):

@@ -174,10 +174,12 @@ def start_subharmonic(hb2: HarmonicBalance, z_T: np.ndarray, p: float, w: np.nda
 
 
 def follow(hb2: HarmonicBalance, start: Start, p_lo: float, p_hi: float, direction: float, *, points: int,
-           max_points: int, ds_max: float, tol: float = 1e-9) -> Branch:
-    """The 2T branch from ``start`` by arclength, first along ``direction`` (+1: increasing p),
-    until p leaves [p_lo, p_hi] or the branch rejoins a T orbit (module docstring: ``ended``
-    says which, with the rejoining value interpolated where the odd part vanishes)."""
+           max_points: int, ds_max: float, tol: float = 1e-9, away: bool = True) -> Branch:
+    """The 2T branch from ``start`` by arclength, its first step away from the T orbit (its odd
+    part growing; ``away=False``: shrinking, towards the period doubling it was born at), until p
+    leaves [p_lo, p_hi] or the branch rejoins a T orbit (module docstring: ``ended`` says which,
+    with the rejoining value interpolated where the odd part vanishes).  ``direction`` (+1:
+    increasing p) picks the end of the range the continuation aims at."""
     rng = p_hi - p_lo
     p_end = p_hi if direction > 0 else p_lo
     if abs(p_end - start.p) <= 1e-9 * abs(rng):
@@ -219,4 +221,4 @@ def follow(hb2: HarmonicBalance, start: Start, p_lo: float, p_hi: float, directi
 
     return continue_branch(hb2, start.z, start.p, p_end, ds=1.0 / points, ds_max=ds_max, max_dp=1.0 / points,
                            max_points=max_points, tol=tol, p_scale=abs(rng), stop=stop,
-                           orient=np.append(odd_part(start.z, hb2), 0.0))
+                           orient=np.append(odd_part(start.z, hb2), 0.0) * (1.0 if away else -1.0))
