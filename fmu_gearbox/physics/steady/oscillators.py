@@ -3,7 +3,8 @@ multi-degree-of-freedom oscillator under harmonic forcing (closed form), a Duffi
 (a fold with an unstable middle branch) and a single-degree-of-freedom backlash (dead-zone)
 oscillator, the one-mesh caricature of a gear pair with backlash (Kahraman & Singh 1990), and
 that oscillator with the gear kernel's contact law (a damper only in contact, clamped: the
-saltation matrices' test case).  The
+saltation matrices' test case), and a parametrically excited Duffing oscillator (a period
+doubling and its 2T branch: branch switching's test case).  The
 parameter p of each is the forcing frequency Omega [rad/s]; the period is 2 pi / Omega."""
 
 from __future__ import annotations
@@ -115,3 +116,24 @@ class ContactDamperOscillator(BacklashOscillator):
     def forces(self, t, x, v, p):
         front, back = self.contact_force(t, x, v, p)
         return (self.fm + self.fa * np.cos(p * np.asarray(t, float)) - front + back)[:, None] - 2 * self.zeta * v
+
+
+class ParametricDuffingOscillator(PeriodicSystem):
+    """x'' + 2 zeta x' + (1 + eps cos(Omega t)) x + alpha x^3 = f cos(Omega t): a stiffness wave
+    at Omega (the mesh stiffness's caricature), a hardening cubic and a small forcing at the same
+    rate.  Near Omega = 2 (twice the natural frequency) the T-periodic response loses stability
+    by period doubling (the damped Mathieu equation's first tongue) and a 2T-periodic orbit
+    grows, bounded by the cubic: the test case of branch switching (branching.py)."""
+
+    n_dof = 1
+
+    def __init__(self, zeta=0.02, eps=0.4, alpha=0.5, force=0.02):
+        self.zeta, self.eps, self.alpha, self.force = zeta, eps, alpha, force
+        self.scale = np.array([max(abs(force), 1e-3)])
+
+    def period(self, p):
+        return 2.0 * np.pi / p
+
+    def forces(self, t, x, v, p):
+        c = np.cos(p * np.asarray(t, float))[:, None]
+        return self.force * c - 2.0 * self.zeta * v - (1.0 + self.eps * c) * x - self.alpha * x ** 3
