@@ -216,7 +216,8 @@ def run(args) -> int:
         if bar is not None:
             bar.close()
     if args.png:
-        frequency_response_figure(curves, checks, args.metric, args.png, title=f"{gs.name}: {args.output_torque_Nm:g} N m")
+        frequency_response_figure(curves, checks, args.metric, args.png,
+                                  title=_title(gs, args, applied, f"{args.output_torque_Nm:g} N m"))
     if args.json:
         print_json({"gearset": gs.name, "origin": gs.params.origin, "overrides": applied,
                     "curves": {label: fr.to_dict(branches=False) for label, fr in curves},
@@ -235,6 +236,25 @@ def run(args) -> int:
     if args.png:
         print(f"\npicture: {args.png}")
     return 0
+
+
+def _title(gs, args, applied, operating_point: str) -> str:
+    """The picture's title: the gear set, the model asked for (a 3-D or housing picture must not
+    pass for a planar one), whether --set changed the file, and the operating point."""
+    model = [w for w, on in (("3-D", getattr(args, "three_d", False)),
+                             ("on a flexible housing", getattr(args, "housing", None))) if on]
+    sets = f", {len(applied)} key{'s' * (len(applied) != 1)} set" if applied else ""
+    return f"{gs.name}{' (' + ', '.join(model) + ')' if model else ''}{sets}: {operating_point}"
+
+
+def _axis_label(key: str) -> str:
+    """A --vary key as an axis label with its unit from the schema (``backlash_um`` -> ``[um]``)."""
+    from ..physics.params import gearset_keys
+
+    if key == "output_torque_Nm":
+        return "output torque [N m]"
+    field = gearset_keys().get(key)
+    return f"{key} [{field.unit}]" if field is not None and field.unit not in ("", "-") else key
 
 
 def _model_options(args) -> dict:
@@ -301,7 +321,8 @@ def _run_vary(args) -> int:
                                                       options=options, method="sweep", **common)))
     curves = with_branches(curves)
     if args.png:
-        frequency_response_figure(curves, [], args.metric, args.png, title=f"{gs.name}: {speed:g} rpm", x_key=key)
+        frequency_response_figure(curves, [], args.metric, args.png, title=_title(gs, args, applied, f"{speed:g} rpm"),
+                                  x_key=key)
     if args.json:
         print_json({"gearset": gs.name, "origin": gs.params.origin, "overrides": applied, "parameter": key,
                     "curves": {label: fr.to_dict(branches=False) for label, fr in curves}, "png": args.png})
@@ -426,6 +447,8 @@ _COLOURS = {"sun_planet": "#0072B2", "ring_planet": "#D55E00"}
 # a subharmonic (period-doubled) curve's colours: its own, beside the T curve's
 _SUB_COLOURS = {"sun_planet": "#009E73", "ring_planet": "#CC79A7"}
 _STYLE = {"arclength": "-", "sweep": "-", "up": "-", "down": "--"}
+_BIFURCATION_MARKERS = {"fold": ("s", "fold"), "period-doubling": ("^", "period doubling"),
+                        "neimark-sacker": ("v", "Neimark-Sacker"), "restabilisation": ("P", "restabilisation")}
 
 
 def _metric(p_or_c, metric: str, mesh: int) -> float:
@@ -476,6 +499,7 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
     meshes = (0,) if metric == "dynamic-factor" else (0, 1)
     names = ("sun_planet", "ring_planet")
     missing_labelled = grazing_labelled = False
+    bifurcations_labelled: set[str] = set()
     for label, fr in curves:
         f = fr.parameter if x_key else fr.mesh_frequency_Hz
         stable = fr.stable
@@ -494,8 +518,20 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
             for j, k, st in sorted(_stretches(stable, fr.gaps()), key=lambda r: r[0] == r[1]):
                 lab = None if st in labelled else (name if st else f"{name}, unstable")
                 labelled.add(st)
+                # a sweep's points are its only solutions: marked, so that a few do not pass for a
+                # resolved curve (an arclength curve's lines are)
+                dots = j == k or fr.method == "sweep"
                 ax.plot(f[j:k + 1], y[j:k + 1], color=colour, lw=1.4 if st else 1.2,
-                        ls=_STYLE.get(label, "-") if st else ":", label=lab, marker="." if j == k else None)
+                        ls=_STYLE.get(label, "-") if st else ":", label=lab, marker="." if dots else None,
+                        ms=4 if dots else None)
+            # where stability changes, the kind of bifurcation (between the two points)
+            for bif in fr.bifurcations:
+                i = bif["index"]
+                marker, words = _BIFURCATION_MARKERS.get(bif["kind"], ("x", bif["kind"]))
+                at = bif["parameter"] if x_key else bif["mesh_frequency_Hz"]
+                ax.plot([at], [0.5 * (y[i - 1] + y[i])], marker, color="k", mfc="none", ms=6, lw=0,
+                        label=None if words in bifurcations_labelled else words)
+                bifurcations_labelled.add(words)
             # grazing points (a contact change shallower than the balance resolves: the verdict
             # there is not reliable) as open diamonds on the curve
             if graze.any():
@@ -522,7 +558,7 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
             ax.plot([from_hz], [y], "o", mfc="none", color=_COLOURS[names[m]], ms=5,
                     label="time integration" if c_i == 0 and m == meshes[0] else None)
     what, unit = METRICS[metric]
-    ax.set_xlabel(x_key if x_key else "mesh frequency [Hz]")
+    ax.set_xlabel(_axis_label(x_key) if x_key else "mesh frequency [Hz]")
     ax.set_ylabel(f"{what} [{unit}]" if unit != "-" else what)
     if title:
         ax.set_title(title)

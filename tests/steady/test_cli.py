@@ -73,3 +73,18 @@ def test_vary_a_gear_set_key_at_one_speed(capsys):
 def test_vary_refuses_a_speed_range(capsys):
     assert main(["steady", *SETUP, "--speed-rpm", "280:300", "--vary", "output_torque_Nm=1000:2000"]) == 2
     assert "with --vary give one speed" in capsys.readouterr().err
+
+
+def test_the_pictures_words_say_the_model_the_overrides_and_the_keys_unit():
+    from types import SimpleNamespace
+
+    from fmu_gearbox.cli.steady import _axis_label, _title
+    from fmu_gearbox.physics.params import load_gearset
+
+    gs = load_gearset("guo2014-pg-b")
+    three_d = SimpleNamespace(three_d=True, housing="h.npz")
+    assert _title(gs, three_d, [("a", 1), ("b", 2)], "300 rpm") == \
+        f"{gs.name} (3-D, on a flexible housing), 2 keys set: 300 rpm"
+    assert _title(gs, SimpleNamespace(three_d=False, housing=None), [], "5 N m") == f"{gs.name}: 5 N m"
+    assert _axis_label("mesh.ring_planet.backlash_um") == "mesh.ring_planet.backlash_um [um]"
+    assert _axis_label("output_torque_Nm") == "output torque [N m]"
