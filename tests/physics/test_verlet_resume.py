@@ -10,7 +10,11 @@ import numpy as np
 import pytest
 
 from fmu_gearbox.physics.dynamics import SimulationOptions, Simulator
+from fmu_gearbox.physics.dynamics import layout as L
 from fmu_gearbox.physics.params import load_gearset, read_toml, resolve_source
+
+from .test_elastic_ring_housing import ring_doc, smooth_waves
+from .test_housing_dynamics import coupled_housing
 
 
 def _stepped(wave: str):
@@ -39,3 +43,87 @@ def test_many_short_calls_are_one_long_call_bit_for_bit(three_d, summary):
     a, b = long_run.get_state(), short_run.get_state()
     assert np.array_equal(a[1:1 + 2 * nq], b[1:1 + 2 * nq])     # q and v, every bit
     assert not np.array_equal(a[1:1 + 2 * nq], Simulator(gs, opts).get_state()[1:1 + 2 * nq])
+
+
+# -- smooth waves: every Verlet run resumes (gm_kernel.c tail_mark) ---------------------------------------
+
+# the run summary's entries that integrate over the time grid (trapezoidal work: dt = t - t_prev) or
+# hold a time: the clock of a run cut into calls is t0 + n h per call, whose last bit may differ from
+# one call's k h, so these agree to round-off of the time, not bit for bit
+_CLOCK_ENTRIES = [L.SUMMARY_SCALARS.index(k) for k in ("t_last", "w_ext", "w_diss", "w_member_carrier",
+                                                      "w_member_ring", "w_member_sun", "prev_t")]
+
+
+def _smooth_case(case: str):
+    base = dict(speed_rpm=1000.0, output_torque_Nm=300.0)
+    if case in ("planar", "three_d"):   # the preset's own (smooth) waves
+        return load_gearset("peng2022-loop"), SimulationOptions(**base, three_d=case == "three_d")
+    ring = load_gearset(smooth_waves(ring_doc(6)))
+    return ring, SimulationOptions(**base, housing=coupled_housing() if case == "ring_housing" else None)
+
+
+@pytest.mark.parametrize("case", ["planar", "three_d", "ring", "ring_housing"])
+def test_smooth_waves_many_short_calls_are_one_long_call_bit_for_bit(case):
+    gs, opts = _smooth_case(case)
+    long_run, short_run = Simulator(gs, opts), Simulator(gs, opts)
+    assert not long_run.model.jumps(), "the case needs smooth waves"
+    for sim in (long_run, short_run):
+        sim.start_summary(0.0)
+    h = long_run.max_step_s
+    long_run.advance(128 * h, outputs=False)
+    for _ in range(32):
+        short_run.advance(4 * h, outputs=False)
+    nq = long_run.model.n_q
+    a, b = long_run.get_state(), short_run.get_state()
+    assert np.array_equal(a[1:4 + 2 * nq], b[1:4 + 2 * nq])     # q, v and the reference angles, every bit
+    ra, rb = long_run.rows(), short_run.rows()
+    assert ra.shape == rb.shape == (128, ra.shape[1])
+    assert np.array_equal(ra[:, 1:], rb[:, 1:])                   # every recorded value of every row
+    np.testing.assert_allclose(rb[:, 0], ra[:, 0], rtol=0.0, atol=4 * np.spacing(128 * h))   # the clocks
+    sa, sb = long_run.model.summary(), short_run.model.summary()
+    rest = np.ones(len(sa), bool)
+    rest[_CLOCK_ENTRIES] = False
+    assert np.array_equal(sa[rest], sb[rest])
+    np.testing.assert_allclose(sb[_CLOCK_ENTRIES], sa[_CLOCK_ENTRIES], rtol=1e-13)
+    # the run moved off its start (the comparison is not of two idle states)
+    assert not np.array_equal(a[1:1 + 2 * nq], Simulator(gs, opts).get_state()[1:1 + 2 * nq])
+
+
+def _restarted(gs, opts, full):
+    """A fresh Simulator set to full's time and (q, v, reference angles), with its own aux: no tail."""
+    sim = Simulator(gs, opts, record=False)
+    mine = sim.get_state()
+    k = 4 + 2 * sim.model.n_q
+    mine[:k] = full[:k]
+    sim.set_state(mine)
+    return sim
+
+
+@pytest.mark.parametrize("three_d", [False, True])
+def test_a_restored_state_resumes_and_a_state_set_from_outside_restarts(three_d):
+    gs, opts = _smooth_case("three_d" if three_d else "planar")
+    run = Simulator(gs, opts, record=False)
+    h, nq = run.max_step_s, run.model.n_q
+    for _ in range(4):
+        run.advance(4 * h, outputs=False)
+    saved = run.get_state()
+    run.advance(4 * h, outputs=False)
+    through = run.get_state()[1:1 + 2 * nq]
+    # get_state / set_state with the aux (fmi2SetFMUstate's way): the step sequence goes on
+    run.set_state(saved)
+    run.advance(4 * h, outputs=False)
+    assert np.array_equal(run.get_state()[1:1 + 2 * nq], through)
+    # ... which is not the run restarted from the true velocities (the tail matters at these bits)
+    fresh = _restarted(gs, opts, saved)
+    fresh.advance(4 * h, outputs=False)
+    assert not np.array_equal(fresh.get_state()[1:1 + 2 * nq], through)
+    # a state set from outside (here: the sun's speed, then a carrier position, nudged) under the
+    # old aux: its tail no longer belongs to the state, and the call is a fresh run from that state
+    for i in (nq + 8, 0):
+        changed = saved.copy()
+        changed[1 + i] += 1e-6 * max(abs(changed[1 + i]), 1.0)
+        run.set_state(changed)
+        run.advance(4 * h, outputs=False)
+        fresh = _restarted(gs, opts, changed)
+        fresh.advance(4 * h, outputs=False)
+        assert np.array_equal(run.get_state()[1:1 + 2 * nq], fresh.get_state()[1:1 + 2 * nq])

@@ -10,6 +10,7 @@
 #include "gm_housing.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #define TWO_PI (2.0 * 3.14159265358979323846)
@@ -2416,7 +2417,7 @@ int gm_integrate_rk4(const gm_arrays_t *d, double *q, double *v, double *tref, d
     int mesh_of[JUMP_CAP];
     double f_hit[JUMP_CAP], cyc[JUMP_CAP];
     stats_begin(aux, n);
-    if (jumps) aux[GM_AUX_VP(n)] = 0.0;   /* RK4 restarts from the true velocities: nothing to continue */
+    aux[GM_AUX_VP(n)] = 0.0;   /* RK4 restarts from the true velocities: nothing to continue */
     for (int step = 0; step < n_steps; step++) {
         int want = out != NULL && (step % every) == 0 && rows < cap;
         gm_evaluate(d, q, v, tref, U, a1, rec, want);
@@ -2505,6 +2506,28 @@ static verlet_cache verlet_cache_at(const gm_arrays_t *d, double *work) {
     return c;
 }
 
+/* The mark of Verlet's tail (aux GM_AUX_VP): a number in [1, 2) drawn from the bits of the (q, v) a
+ * call closed with, so that the next call resumes only from the state the tail belongs to.  A state
+ * set from outside (gm_set_state with other q or v: the Simulator's set_state, an FMU's state set
+ * from a host) carries a stale tail whose mark no longer matches, and its call restarts from the
+ * true velocities; a state restored with its aux (gm_get_state / gm_set_state, fmi2SetFMUstate)
+ * keeps the tail valid.  Word-wise FNV-1a: a change of any one value always changes the hash. */
+static double tail_mark(const double *q, const double *v, int nq) {
+    uint64_t hsh = 0xcbf29ce484222325u;
+    for (int k = 0; k < 2; k++) {
+        const double *x = k ? v : q;
+        for (int i = 0; i < nq; i++) {
+            uint64_t w;
+            memcpy(&w, x + i, sizeof w);
+            hsh = (hsh ^ w) * 0x100000001b3u;
+        }
+    }
+    hsh ^= hsh >> 29;   /* the high bits (kept below) from every word's low bits too */
+    hsh *= 0xbf58476d1ce4e5b9u;
+    hsh ^= hsh >> 32;
+    return 1.0 + (double)(hsh >> 12) * 0x1p-52;
+}
+
 int gm_integrate_verlet(const gm_arrays_t *d, double *q, double *v, double *tref, double t0, double h, int n_steps,
                         const double *U, double *out, int cap, int every, double *aux, double *work,
                         gm_oversample *os, gm_instants *log, double *summary) {
@@ -2532,12 +2555,15 @@ int gm_integrate_verlet(const gm_arrays_t *d, double *q, double *v, double *tref
         substep_init(d, q, &st);
         ks = st.ks;
     }
-    /* A stepped-wave model continues the previous call's step sequence: its first acceleration at
-     * the velocities the last step used (the predicted ones), as a step inside a call would.  The
-     * true velocities differ there by h (a_n+1 - a_n) / 2, so restarting from them made the run
-     * depend on where the calls cut it.  Rows and statistics still read the true velocities. */
+    /* A call continues the previous call's step sequence, smooth and stepped waves alike: its first
+     * acceleration at the velocities the last step used (the predicted ones), as a step inside a
+     * call would.  The true velocities differ there by h (a_n+1 - a_n) / 2 (the dampers' forces by
+     * c h (a_n+1 - a_n) / 2), so restarting from them made the run depend on where the calls cut
+     * it.  Rows read the true velocities; a stepped wave's statistics too (gm_sample_forces), a
+     * smooth wave's the step's closing evaluation, as inside a call.  The tail is used only with
+     * the state it was written with (tail_mark); the first call of a run has none. */
     double *tail = aux + GM_AUX_VP(n);
-    int resume = jumps && tail[0] > 0.0;
+    int resume = tail[0] > 0.0 && tail[0] == tail_mark(q, v, nq);
     const double *v_start = resume ? tail + 1 : v;
     if (resume && d->x3) {
         /* 3-D: the planar velocities in the tail, the out-of-plane ones (and an elastic ring's modal
@@ -2564,11 +2590,13 @@ int gm_integrate_verlet(const gm_arrays_t *d, double *q, double *v, double *tref
     /* (not with the elastic ring: its closing acceleration is split into the modes' coupling) */
     if (resume && !xr && cache.valid[0] == 1.0 && !memcmp(cache.q, q, nqb) && !memcmp(cache.v, v_start, nqb) &&
         !memcmp(cache.tref, tref, sizeof(double) * 3) && !memcmp(cache.U, U, sizeof(double) * GM_NU) &&
-        !memcmp(cache.ks, ks, sizeof(double) * 2 * n) && cache.flag[0] == out3_flag) {
+        (!ks || !memcmp(cache.ks, ks, sizeof(double) * 2 * n)) && cache.flag[0] == out3_flag) {
         memcpy(a, cache.a, nqb);
         memcpy(rec, cache.rec, sizeof(double) * n_rec);
     } else {
-        evaluate(d, q, v_start, tref, U, a, rec, out != NULL && every <= n_steps && !jumps, ks);
+        /* a resumed call's opening evaluation is the previous closing one (no outputs: its first
+         * row evaluates at the true velocities, as a row inside a call does) */
+        evaluate(d, q, v_start, tref, U, a, rec, out != NULL && every <= n_steps && !jumps && !resume, ks);
     }
     cache.valid[0] = 0.0;
     if (xr) gmr_coupling(xr, q, a, g);
@@ -2586,7 +2614,7 @@ int gm_integrate_verlet(const gm_arrays_t *d, double *q, double *v, double *tref
                 gm_evaluate_sampled(d, q, v, tref, U, vp, rec, h);
                 write_row(out + (size_t)rows++ * width, t0 + step * h, q, v, vp, rec, nq, n_rec);
             } else {
-                if (step > 0) evaluate(d, q, v, tref, U, vp, rec, 1, NULL);
+                if (step > 0 || resume) evaluate(d, q, v, tref, U, vp, rec, 1, NULL);
                 write_row(out + (size_t)rows++ * width, t0 + step * h, q, v, a, rec, nq, n_rec);
             }
         }
@@ -2693,14 +2721,16 @@ int gm_integrate_verlet(const gm_arrays_t *d, double *q, double *v, double *tref
         oversample(os, step + 1, n_steps, rec, d->P, n);
         if (!ok) return -(step + 1);
     }
-    if (jumps) {
-        tail[0] = 1.0;
-        /* the closing evaluation's arguments and a (its rec is kept above) for the next call */
+    if (n_steps > 0) {
+        tail[0] = tail_mark(q, v, nq);
+        /* the closing evaluation's arguments, a and (a smooth wave's: a stepped wave's is kept above)
+         * its rec for the next call */
         memcpy(cache.q, q, nqb);
         memcpy(cache.v, vp, nqb);
         memcpy(cache.tref, tref, sizeof(double) * 3);
         memcpy(cache.U, U, sizeof(double) * GM_NU);
-        memcpy(cache.ks, ks, sizeof(double) * 2 * n);
+        if (ks) memcpy(cache.ks, ks, sizeof(double) * 2 * n);
+        if (!jumps) memcpy(cache.rec, rec, sizeof(double) * n_rec);
         cache.flag[0] = out3_flag;
         memcpy(cache.a, a, nqb);
         cache.valid[0] = 1.0;
