@@ -94,5 +94,9 @@ def test_the_fmu_alone_matches_the_3d_simulator_with_the_elastic_ring_on_the_hou
                             output=[x for group in names.values() for x in group])
     ours = _simulator_series(hand_housing())
     ground = _simulator_series(None)
+    # the FMU and the Simulator differ by ~1e-10 of the mesh forces (their starts); the two out-of-plane
+    # values (no helix: sun tilt ~1e-28 rad, planet z ~1e-37 m) are round-off the planar motion drives,
+    # so they differ by more of their own size: 2.2e-10 when each call restarted at the true
+    # velocities, 2.6e-9 since calls resume the step sequence (gm_kernel.c tail_mark) -- held to 1e-8;
     # the housing is not ground (far beyond the tolerance)
-    assert_series_match(res, names, ours, ground)
+    assert_series_match(res, names, ours, ground, tolerance=lambda g: 1e-8 if g == "3-D" else 1e-9)

@@ -1,8 +1,13 @@
-"""Verlet over a stepped mesh-stiffness wave continues the previous call's step sequence, and a call
-whose held inputs and state are those the previous call closed with reuses its closing evaluation
-instead of repeating it (gm_kernel.c verlet_cache): a run cut into many short calls is then the
-same run as one long call, bit for bit, planar and 3-D -- the reused values are the ones an
-evaluation gives (docs/three-d-dynamics.md, "Speed")."""
+"""Verlet continues the previous call's step sequence -- stepped and smooth mesh-stiffness waves,
+planar, 3-D, elastic ring, flexible housing -- and a call whose held inputs and state are those the
+previous call closed with reuses its closing evaluation instead of repeating it (gm_kernel.c
+verlet_cache): a run cut into many short calls is then the same run as one long call, bit for bit
+(the reused values are the ones an evaluation gives: docs/three-d-dynamics.md, "Speed"; the clock of
+a cut run, t + n h per call, may differ in its last bit, and the run summary's time integrals with
+it).  The tail is used only from the state it was written with (gm_kernel.c tail_mark): a state set
+from outside is a fresh run from that state.  The resumed and the restarted integrations differ at
+third order in the step, as the dampers' share of the first half-kick says (docs/dynamics.md
+"Velocities")."""
 
 from __future__ import annotations
 
@@ -13,6 +18,7 @@ from fmu_gearbox.physics.dynamics import SimulationOptions, Simulator
 from fmu_gearbox.physics.dynamics import layout as L
 from fmu_gearbox.physics.params import load_gearset, read_toml, resolve_source
 
+from .gearsets import doc
 from .test_elastic_ring_housing import ring_doc, smooth_waves
 from .test_housing_dynamics import coupled_housing
 
@@ -127,3 +133,36 @@ def test_a_restored_state_resumes_and_a_state_set_from_outside_restarts(three_d)
         fresh = _restarted(gs, opts, changed)
         fresh.advance(4 * h, outputs=False)
         assert np.array_equal(run.get_state()[1:1 + 2 * nq], fresh.get_state()[1:1 + 2 * nq])
+
+
+def _cut_difference(gs, step_over: int) -> float:
+    """max |v resumed - v restarted| after 24 calls over 1.5 mesh periods at 1 / step_over of the
+    default step (restarted: the tail cleared after every call, each call opening at the true
+    velocities as the integrator did before it resumed)."""
+    opts = SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, steps_per_mesh=64 * step_over,
+                             max_omega_h=1.0 / step_over)
+    runs = []
+    for clear in (False, True):
+        sim = Simulator(gs, opts, record=False)
+        tail = 4 + 2 * sim.model.n_q + L.aux_resume_offset(gs.planets)
+        for _ in range(24):
+            sim.advance(1.5 * sim.mesh_period_s / 24, outputs=False)
+            if clear:
+                full = sim.get_state()
+                full[tail] = 0.0
+                sim.set_state(full)
+        runs.append(sim.get_state()[1 + sim.model.n_q:1 + 2 * sim.model.n_q])
+    return float(np.max(np.abs(runs[0] - runs[1])))
+
+
+def test_resuming_moves_a_smooth_wave_run_by_the_third_order_of_the_step():
+    # Restarting a call at the true velocities moves the first half-kick's damper forces by
+    # c (v_pred - v) = c h (a_n - a_n+1) / 2 = O(c h^2 a'), so the velocity by O(c h^3 a' / m) per call
+    # boundary: the two integrations differ by a factor of about 8 per halving of the step (the same
+    # 24 boundaries), measured 8.2 and 7.8; a call opening at other velocities than the last step's
+    # predicted ones would not close on the restarted run at this order
+    gs = load_gearset(smooth_waves(doc(3)))
+    d = [_cut_difference(gs, f) for f in (1, 2, 4)]
+    assert d[0] > 0.0
+    for coarse, fine in zip(d, d[1:]):
+        assert 5.5 < coarse / fine < 11.0, d

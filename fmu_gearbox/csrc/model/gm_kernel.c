@@ -2483,11 +2483,12 @@ int gm_integrate_rk4(const gm_arrays_t *d, double *q, double *v, double *tref, d
     return rows;
 }
 
-/* A resumed stepped-wave call opens with an evaluation at (q, the saved predicted velocities, tref,
- * U, the flank levels): exactly the previous call's closing one when none of these has changed
+/* A resumed call opens with an evaluation at (q, the saved predicted velocities, tref, U, a stepped
+ * wave's flank levels): exactly the previous call's closing one when none of these has changed
  * (held inputs, no state set in between).  The cache beside the scratch keeps that evaluation's
- * arguments, its a and its rec before gm_sample_forces, so such a call skips it and reads the
- * same bits.  Layout: valid flag, q, v, tref, U, ks (2 N), outputs_always, a, rec. */
+ * arguments, its a and its rec (a stepped wave's before gm_sample_forces), so such a call skips it
+ * and reads the same bits.  Layout: valid flag, q, v, tref, U, ks (2 N; smooth waves: unused),
+ * outputs_always, a, rec. */
 typedef struct {
     double *valid, *q, *v, *tref, *U, *ks, *flag, *a, *rec;
 } verlet_cache;
@@ -2511,17 +2512,23 @@ static verlet_cache verlet_cache_at(const gm_arrays_t *d, double *work) {
  * set from outside (gm_set_state with other q or v: the Simulator's set_state, an FMU's state set
  * from a host) carries a stale tail whose mark no longer matches, and its call restarts from the
  * true velocities; a state restored with its aux (gm_get_state / gm_set_state, fmi2SetFMUstate)
- * keeps the tail valid.  Word-wise FNV-1a: a change of any one value always changes the hash. */
+ * keeps the tail valid.  Word-wise FNV-1a in four interleaved lanes (a chain of multiplies is the
+ * cost: four run side by side), folded into one and mixed; each step is a bijection of its lane, so
+ * a change of any one value changes the 64-bit hash, and the 52 bits kept miss it with a chance of
+ * 2^-52. */
 static double tail_mark(const double *q, const double *v, int nq) {
-    uint64_t hsh = 0xcbf29ce484222325u;
+    const uint64_t prime = 0x100000001b3u;
+    uint64_t lane[4] = {0xcbf29ce484222325u, 0x84222325cbf29ce4u, 0x9e3779b97f4a7c15u, 0xbf58476d1ce4e5b9u};
     for (int k = 0; k < 2; k++) {
         const double *x = k ? v : q;
         for (int i = 0; i < nq; i++) {
             uint64_t w;
             memcpy(&w, x + i, sizeof w);
-            hsh = (hsh ^ w) * 0x100000001b3u;
+            lane[i & 3] = (lane[i & 3] ^ w) * prime;
         }
     }
+    uint64_t hsh = 0xcbf29ce484222325u;
+    for (int j = 0; j < 4; j++) hsh = (hsh ^ lane[j]) * prime;
     hsh ^= hsh >> 29;   /* the high bits (kept below) from every word's low bits too */
     hsh *= 0xbf58476d1ce4e5b9u;
     hsh ^= hsh >> 32;

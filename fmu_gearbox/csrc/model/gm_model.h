@@ -398,9 +398,11 @@ GM_API const double *gm_aux(const gm_model *m);
  *   then the statistics of the last advance call (trapezoidal time averages over its internal
  *   grid, end points included): [2+6N] interval length [s], then 2N each of force minimum, force
  *   mean, force mean square, TE minimum, TE maximum, TE mean, TE mean square (TE = the loaded
- *   flank's compression [m]); then [3+20N] 1 when the next nq values are the predicted velocities
- *   at which a stepped-wave model's last Verlet step evaluated its end (the next call starts
- *   from them, so that a step sequence does not depend on how it is cut into calls), else 0. */
+ *   flank's compression [m]); then [3+20N] a mark in [1, 2) of the (q, v) the last Verlet call
+ *   closed with when the next nq values (3-D, elastic ring, housing: the planar ones; the rest
+ *   after GM_AUX_WIDTH) are the predicted velocities at which its last step evaluated its end (the
+ *   next call from that same state starts from them, so that a step sequence does not depend on how
+ *   it is cut into calls; gm_kernel.c tail_mark), else 0. */
 #define GM_AUX_VP(n) (3 + 20 * (n))
 /* then the envelopes of the last advance call over its internal grid, end points included (no
  * sub-step instants): at GM_AUX_ENV(n) N largest squared planet bearing forces
