@@ -155,22 +155,20 @@ def test_the_summary_neither_depends_on_the_cut_into_calls_nor_on_recording():
     """The extremes are folded in C at the run summary's samples, so the Simulator takes the calls it is
     asked for: RK4 (which restarts from the state, so its run does not depend on where calls cut it) in
     one call and in 7 gives the same rows, state and whole run summary to the bit, with rows and without;
-    Verlet (whose smooth-wave calls each open at the true velocities, so its own run does depend on the
-    cut) the same with rows and without at the same cut.  The block is the largest |value| of the rows
-    at t >= the window's start and the end, exactly (the same C function at the same q, v)."""
-    runs = {(calls, record): _cut_run(calls, record, "rk4") for calls in (1, 7) for record in (True, False)}
-    one = runs[1, True]
-    for sim in runs.values():
-        assert np.array_equal(sim.state, one.state)
-        assert np.array_equal(sim.model.summary(), one.model.summary())
-    assert np.array_equal(runs[7, True].rows(), one.rows())
-    doc = one.summary()["ring_bolts_out_of_plane"]
+    Verlet too (each call resumes the previous call's step sequence: gm_kernel.c tail_mark).  The block is
+    the largest |value| of the rows at t >= the window's start and the end, exactly (the same C function
+    at the same q, v)."""
+    for integrator in ("rk4", "verlet"):
+        runs = {(calls, record): _cut_run(calls, record, integrator) for calls in (1, 7) for record in (True, False)}
+        one = runs[1, True]
+        for sim in runs.values():
+            assert np.array_equal(sim.state, one.state), integrator
+            assert np.array_equal(sim.model.summary(), one.model.summary()), integrator
+        assert np.array_equal(runs[7, True].rows(), one.rows()), integrator
+    doc = one.summary()     # (Verlet's run, the last one)["ring_bolts_out_of_plane"]
     rows = one.rows()
     kept = rows[rows[:, 0] >= 112 * _exact_step(one)]
     assert len(kept) == 112 and doc["samples"] == 113
     each = [one.ring_bolt_out_of_plane(r) for r in kept] + [one.outputs()]
     for key, out_key in zip(SUMMARY_KEYS, OUTPUT_KEYS):
         assert doc[key] == np.abs([x[out_key] for x in each]).max(axis=0).tolist(), key
-    verlet = [_cut_run(7, record, "verlet") for record in (True, False)]
-    assert np.array_equal(verlet[0].state, verlet[1].state)
-    assert np.array_equal(verlet[0].model.summary(), verlet[1].model.summary())

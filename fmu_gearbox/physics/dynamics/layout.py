@@ -134,16 +134,17 @@ def aux_width(n_planets: int) -> int:
 
 def c_aux_width(n_planets: int) -> int:
     """The C model's aux: aux_width's entries, then the statistics of the last advance call: its
-    length [s] and 2N each of AUX_STATS (gm_model.h); then a flag and the n_q velocities a
-    stepped-wave model's last Verlet step evaluated its end at (aux_resume_offset); then the
+    length [s] and 2N each of AUX_STATS (gm_model.h); then a mark and the n_q velocities the
+    last Verlet step evaluated its end at (aux_resume_offset); then the
     envelopes of the last advance call (gm_model.h GM_AUX_ENV: N squared bearing-force maxima,
     2N other-flank maxima, 2N minima, the compound TE's minimum and maximum)."""
     return aux_resume_offset(n_planets) + 1 + N_CENTRAL_DOF + 3 * n_planets + 5 * n_planets + 2
 
 
 def aux_resume_offset(n_planets: int) -> int:
-    """Where the flag of the Verlet continuation starts in the C model's aux (gm_model.h
-    GM_AUX_VP): 1 when the next n_q values are the predicted velocities of the last step."""
+    """Where the mark of the Verlet continuation starts in the C model's aux (gm_model.h
+    GM_AUX_VP): a number in [1, 2) drawn from the (q, v) the last Verlet call closed with when the
+    next n_q values are its last step's predicted velocities (gm_kernel.c tail_mark), else 0."""
     return 3 + 20 * n_planets
 
 
