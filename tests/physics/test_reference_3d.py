@@ -46,8 +46,7 @@ def _scales(sim, d3, delta):
 class _Case:
     """A 3-D Simulator (RK4: its rows are plain evaluations) and the twin's data of the same gear set."""
 
-    def __init__(self, gs, as_kernel=False, **options):
-        self.as_kernel = as_kernel   # the twin's form the kernel is compared with (reference_3d.evaluate_3d)
+    def __init__(self, gs, **options):
         opts = dict(speed_rpm=1000.0, output_torque_Nm=500.0, three_d=True, integrator="rk4")
         opts.update(options)
         self.sim = Simulator(gs, SimulationOptions(**opts))
@@ -64,7 +63,7 @@ class _Case:
         row = self.model.row_now(U)
         a_c, rec_c = row[1 + 2 * self.nq:1 + 3 * self.nq], row[1 + 3 * self.nq:]
         tref = s[1 + 2 * self.nq:1 + 2 * self.nq + 3]
-        a_t, rec = R3.evaluate_3d(q, v, tref, U, self.sim.data, self.d3, as_kernel=self.as_kernel)
+        a_t, rec = R3.evaluate_3d(q, v, tref, U, self.sim.data, self.d3)
         return (a_c, rec_c), (a_t, np.concatenate([R3.record_planar(rec), R3.record_3d(rec)])), rec
 
     def random_states(self, count, delta, base_motion, seed=0):
@@ -155,9 +154,8 @@ def test_spur_set_with_axial_and_station_clearances_under_base_motion():
                  three_d__planet__axial_clearance_um=2.0, three_d__ring__axial_clearance_um=1.0,
                  three_d__sun__station_clearance_um=[2.0, 4.0], three_d__planet__station_clearance_um=1.0,
                  three_d__planet__bearing_a_share=0.7)
-    # the sun's station bearings: the kernel's record leaves out their frame moment (as_kernel; the power
-    # balance below)
-    case = _Case(gs, as_kernel=True, input_member="sun", speed_rpm=4000.0, output_torque_Nm=2800.0)
+    # the sun's station bearings: their frame moment in the external power (the power balance below)
+    case = _Case(gs, input_member="sun", speed_rpm=4000.0, output_torque_Nm=2800.0)
     recs = _assert_agree(case, case.random_states(8, 3e-6, True, seed=2))
     axial = np.concatenate([r["axial_support_force"] for r in recs])
     assert np.mean(axial == 0.0) > 0.05 and np.mean(axial != 0.0) > 0.05   # inside and outside the play
@@ -221,6 +219,33 @@ def test_face_sliced_meshes(name, overrides, options):
     assert np.any(khb > 2.0) and np.any((khb > 0.0) & (khb < 2.0))   # partial and full face contact
 
 
+@pytest.mark.parametrize("slices", [0, 5])
+def test_profile_errors_power(slices):
+    """Profile errors (static TE) on both meshes, back flanks loading: the external power holds the error's
+    power, e' times the flanks' spring forces (per slice when sliced), in the kernel as in the twin; it is
+    not small here (a test that the power is the same in both, not that both leave it out)."""
+    gs = gearset("guo2014-pg-a", three_d__face_slices=slices, mesh__sun_planet__profile_error_um=[3.0, 1.0],
+                 mesh__ring_planet__profile_error_um=[2.0], mesh__sun_planet__backlash_um=4.0,
+                 mesh__ring_planet__backlash_um=4.0)
+    case = _Case(gs, speed_rpm=3000.0)
+    states = case.random_states(4, 3e-6, False, seed=21)
+    recs = _assert_agree(case, states)
+    # the error's share of the external power: the twin's record without it (its rate zeroed)
+    table = case.sim.data.ET
+    case.sim.data.ET = np.zeros_like(table)
+    try:
+        without = [R3.evaluate_3d(*_twin_args(case, state))[1]["external_power"] for state in states]
+    finally:
+        case.sim.data.ET = table
+    share = max(abs(r["external_power"] - w) / abs(r["external_power"]) for r, w in zip(recs, without))
+    assert share > 1e-4, share
+
+
+def _twin_args(case, state):
+    q, v, U = state
+    return q, v, case.start[1 + 2 * case.nq:1 + 2 * case.nq + 3], U, case.sim.data, case.d3
+
+
 def test_misaligned_bores_on_a_turning_carrier():
     """guo2014-pg-a with every central member's bore tilted and offset (the supports' zero turning at -w_c
     in the carrier frame), the ring on station bearings with unequal clearances, under base motion."""
@@ -229,7 +254,7 @@ def test_misaligned_bores_on_a_turning_carrier():
                                 ("bore_offset_x_um", 20.0 * sign), ("bore_offset_y_um", -10.0 * sign))}
     gs = gearset("guo2014-pg-a", three_d__ring__station_clearance_um=[1.0, 3.0], three_d__ring__bearing_a_mm=-80.0,
                  three_d__ring__bearing_b_mm=150.0, three_d__ring__bearing_a_share=0.6, **bores)
-    case = _Case(gs, as_kernel=True, speed_rpm=3000.0)   # the ring's station bearings: the kernel's record
+    case = _Case(gs, speed_rpm=3000.0)   # the ring's station bearings' work in the record
     assert np.all(np.any(case.d3.bore != 0.0, axis=1))
     _assert_agree(case, case.random_states(5, 3e-6, True, seed=8))
 
@@ -238,7 +263,7 @@ def test_carrier_bearing_in_the_ring():
     """Seed 000's topology (carrier.bearing_to = 'ring': an internal bearing) on a 10 deg helical PG-B."""
     gs = gearset("guo2014-pg-b", carrier__bearing_to="ring", carrier__bearing_clearance_um=5.0,
                  gearset__helix_angle_deg=10.0)
-    case = _Case(gs, as_kernel=True, speed_rpm=500.0, output_torque_Nm=300.0)   # the kernel's carrier equation
+    case = _Case(gs, speed_rpm=500.0, output_torque_Nm=300.0)   # its moment out of the carrier's equation
     _assert_agree(case, case.random_states(5, 3e-6, True, seed=5))
 
 
@@ -251,7 +276,7 @@ BORES = {"three_d__sun__bore_tilt_x_urad": 300.0, "three_d__ring__bore_offset_y_
 POWER_TOL = 2e-10
 
 
-def _power_residual(case, q, v, U, as_kernel=False, steps=(2e-7, 5e-8, 1.25e-8)):
+def _power_residual(case, q, v, U, steps=(2e-7, 5e-8, 1.25e-8)):
     """dE/dt + P_diss - P_ext at (q, v) [relative to the largest of the three]: E = kinetic + potential
     energy of the twin's record, differentiated along the motion (q + s v + s^2 a / 2, v + s a, the
     references turning at their speeds, the housing's rate changing at its given rate: the rotors' Jacobi
@@ -263,13 +288,13 @@ def _power_residual(case, q, v, U, as_kernel=False, steps=(2e-7, 5e-8, 1.25e-8))
     kernel's) is held to."""
     tref = case.start[1 + 2 * case.nq:1 + 2 * case.nq + 3]
     speed = U[L.U_SPEED:L.U_SPEED + 3]
-    a, rec = R3.evaluate_3d(q, v, tref, U, case.sim.data, case.d3, as_kernel=as_kernel)
+    a, rec = R3.evaluate_3d(q, v, tref, U, case.sim.data, case.d3)
 
     def energy(s_):
         U_s = U.copy()
         U_s[L.U_OMEGA:L.U_OMEGA + 3] += s_ * U[L.U_OMEGA_DOT:L.U_OMEGA_DOT + 3]
         _, r = R3.evaluate_3d(q + s_ * v + 0.5 * s_ * s_ * a, v + s_ * a, tref + s_ * speed, U_s, case.sim.data,
-                              case.d3, as_kernel=as_kernel)
+                              case.d3)
         return r["kinetic_energy"] + r["potential_energy"]
 
     def rate(step):
@@ -310,10 +335,20 @@ POWER_CASES = {
              planet__cage_ratio=0.0, three_d__planet__roller_slices=4, three_d__planet__bearing_a_share=0.7)),
     "misaligned bores, fast carrier": (
         "guo2014-pg-a", dict(speed_rpm=20000.0), True, dict(CONSTANT, **BORES)),
+    # the profile error's power (e' times the flanks' spring forces) in the external power
+    "profile errors, contact loss, back flanks": (
+        "peng2022-loop", dict(speed_rpm=3000.0, output_torque_Nm=200.0), False,
+        dict(CONSTANT, mesh__sun_planet__profile_error_um=[3.0, 1.0], mesh__ring_planet__profile_error_um=[2.0],
+             mesh__sun_planet__backlash_um=2.0)),
+    "profile errors on face slices, helical": (
+        "guo2014-pg-a", dict(speed_rpm=20000.0), True,
+        dict(CONSTANT, three_d__face_slices=5, three_d__sun_planet__lead_slope_error_um=30.0,
+             mesh__sun_planet__profile_error_um=[3.0], mesh__ring_planet__profile_error_um=[2.0, 1.0])),
 }
-# where the kernel departs from the derivation (as_kernel): a carrier bearing in the ring (its damper's
-# moment in the carrier's equation), station bearings of a central member (the frame's moment and a
-# misaligned bore's moving zero: their work unrecorded)
+# where the kernel departed from the derivation until this twin's balance found it (docs/three-d-dynamics.md
+# "The numpy twin of the 3-D evaluation"): a carrier bearing in the ring (its damper's moment was in the
+# carrier's equation), station bearings of a central member (the frame's moment and a misaligned bore's
+# moving zero: their work was unrecorded).  The kernel now equals the twin on them (the tests above).
 DEPARTURES = {
     "carrier bearing in the ring": (
         "guo2014-pg-b", dict(speed_rpm=500.0, output_torque_Nm=300.0), False,
@@ -338,17 +373,10 @@ def _power_case(spec):
 def test_the_twins_record_closes_the_power_balance(label):
     case, states = _power_case({**POWER_CASES, **DEPARTURES}[label])
     residual = [_power_residual(case, *state) for state in states]
-    assert max(abs(r) for r in residual) < POWER_TOL, residual
-
-
-@pytest.mark.parametrize("label", list(DEPARTURES))
-def test_the_kernels_departures_break_the_power_balance(label):
-    """The kernel's form (as_kernel, which equals the kernel: the tests above) misses the balance where
-    the derivation's closes: by the carrier-ring bearing damper's moment, by the station bearings' frame
-    moment (docs/three-d-dynamics.md "The numpy twin of the 3-D evaluation")."""
-    case, states = _power_case(DEPARTURES[label])
-    residual = [_power_residual(case, *state, as_kernel=True) for state in states]
-    assert max(abs(r) for r in residual) > 100.0 * POWER_TOL, residual
+    # a profile error's table is piecewise linear in the clock: its slope jumps at each of its samples, so
+    # the differences straddle a kink more often (measured up to 2.6e-10; without its power 1e-5 to 1.5e-3)
+    tol = 10.0 * POWER_TOL if label.startswith("profile errors") else POWER_TOL
+    assert max(abs(r) for r in residual) < tol, residual
 
 
 def test_a_wrong_term_is_seen():

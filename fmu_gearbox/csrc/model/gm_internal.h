@@ -32,15 +32,28 @@ int gm_table_jumps(const double *row, int m, double jt[][2], int max);
 
 /* Periodic linear interpolation of a table of m samples over one cycle at tau [cycles]: the
  * stiffness and TE tables' lookup (the kernel's hot path and the run summary's; inline here so
- * both files compile it in place). */
+ * both files compile it in place).  A non-finite tau (a state gone NaN or infinite) makes x NaN:
+ * converting that to int is undefined (x86 gives INT_MIN, an index far outside the table, which
+ * crashed fmi2DoStep before the kernel's non-finite check could report), so the index is clamped
+ * into [0, m - 1] before the conversion and the NaN is carried by w to the result.  For a finite
+ * tau the numbers are the same as before to the bit. */
 static inline double gm_lookup(const double *table, int m, double tau) {
     double x = (tau - floor(tau)) * m;
-    int i = (int)floor(x);
-    double w = x - i;
-    if (i >= m) i = m - 1;
+    double fi = floor(x);
+    double w = x - fi;
+    int i = fi >= 0.0 ? (fi < (double)m ? (int)fi : m - 1) : 0;   /* NaN compares false: 0 */
     int j = i + 1;
     if (j >= m) j = 0;
     return table[i] + w * (table[j] - table[i]);
+}
+
+/* The slope d/dtau [per cycle] of gm_lookup's interpolant at tau (the segment's; the same index). */
+static inline double gm_lookup_slope(const double *table, int m, double tau) {
+    double fi = floor((tau - floor(tau)) * m);
+    int i = fi >= 0.0 ? (fi < (double)m ? (int)fi : m - 1) : 0;
+    int j = i + 1;
+    if (j >= m) j = 0;
+    return (table[j] - table[i]) * m;
 }
 
 /* The 3-D model's arrays (gm_model.h gm_three_d; docs/three-d-dynamics.md).  The out-of-plane

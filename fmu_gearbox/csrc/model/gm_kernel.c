@@ -377,6 +377,7 @@ typedef struct {
     double dq, dv;               /* double helix: the halves' half-difference compression [m], rate [m/s] */
     double reach;                /* the most any slice adds to the centre's compression [m] */
     double moment, diff, khb;    /* M [N m], D [N], the face-load factor (max slice load / mean) */
+    double spring;               /* the springs' part of F, sum k_i d_i [N] (the profile error's power) */
 } x3_slice_t;
 
 /* The face tilt, the double helix's difference and their reach for planet k's flank (mesh, fl); its
@@ -411,7 +412,7 @@ static double x3_slices(const gm3_arrays_t *x3, int mesh, double comp, double ra
     const int ns = x3->slices, nh = x3->g->double_helical ? 2 : 1;
     const double *sp = x3->slice_s[mesh];
     const double ki = kk / (ns * nh), ci = cm / (ns * nh);
-    double F = 0.0, M = 0.0, D = 0.0, khb = 0.0;
+    double F = 0.0, M = 0.0, D = 0.0, khb = 0.0, spring = 0.0;
     for (int h = 0; h < nh; h++) {
         double sg = h == 0 ? 1.0 : -1.0;
         double c0 = comp + sg * s->dq, r0 = rate + sg * s->dv, fh = 0.0, peak = 0.0;
@@ -421,6 +422,7 @@ static double x3_slices(const gm3_arrays_t *x3, int mesh, double comp, double ra
             double ri = r0 + s->thv * sp[i];
             double f = ki * di + ci * ri;
             if (f < 0.0 && !always) f = 0.0;
+            spring += ki * di;
             if (energy) {
                 *pe += 0.5 * ki * di * di;
                 *pd += (f - ki * di) * ri;
@@ -436,6 +438,7 @@ static double x3_slices(const gm3_arrays_t *x3, int mesh, double comp, double ra
     s->moment = M;
     s->diff = D;
     s->khb = khb;
+    s->spring = spring;
     return F;
 }
 
@@ -535,10 +538,18 @@ static inline int x3_at_stations(const gm3_arrays_t *x3, int b) {
  * clearance dead zone.  Returns the in-plane resultant on the body (*fbx, *fby, as the planar
  * bearing), puts the tilts' (and the support's) generalized forces into f, the station forces
  * into rec3.  bo (NULL: none): a misaligned bore's station offsets and their rates (x3_bore; dx, dy
- * are then already taken from the bore's zero). */
+ * are then already taken from the bore's zero).
+ * slip (a central member's; NULL: a planet, whose pin turns with the frame): w_c z x q + q0', the rate at
+ * which the mass centre's housing-frame motion and a misaligned bore's moving zero (q0', x3_bore) leave
+ * the carrier-frame potential behind.  The record's kinetic energy is the housing frame's, the stations'
+ * potential the carrier frame's, so their loads do work from outside the record: per station
+ * F_k . (slip + bo') + F_d . bo' (F_k, F_d its spring and damper force, bo' its offset's rate; the damper
+ * acts on the housing-frame rate), added to *work (p3ext: the frame's moment of the spring force, which
+ * the remainder's in-plane loads have in x3_accelerations, and the moving zero's work, which the
+ * remainder's has in x3_bore; docs/three-d-dynamics.md "The numpy twin of the 3-D evaluation"). */
 static void x3_station_bearing(const gm_arrays_t *d, const double *q, const double *v, int b, double dx, double dy,
                                double dvx, double dvy, double *f, double *rec3, double *pe, double *pd, double *fbx,
-                               double *fby, const double *bo) {
+                               double *fby, const double *bo, const double *slip, double *work) {
     const gm_three_d *g = d->x3->g;
     const int n = d->n, nb = n + 3;
     const double *st = g->station + (size_t)7 * b;
@@ -568,6 +579,12 @@ static void x3_station_bearing(const gm_arrays_t *d, const double *q, const doub
             fs[1] = -share[s] * (st[2] * py + st[4] * sv[1]);
             *pe += 0.5 * share[s] * (st[1] * px * px + st[2] * py * py);
             *pd += share[s] * (st[3] * sv[0] * sv[0] + st[4] * sv[1] * sv[1]);
+            if (slip) {
+                double kx = -share[s] * st[1] * px, ky = -share[s] * st[2] * py;
+                double box = bo ? bo[4 + 2 * s] : 0.0, boy = bo ? bo[4 + 2 * s + 1] : 0.0;
+                *work += kx * (slip[0] + box) + ky * (slip[1] + boy)
+                         - share[s] * (st[3] * sv[0] * box + st[4] * sv[1] * boy);
+            }
             for (int c = 0; c < 2; c++) {
                 const double *pr = rows + (2 * s + c) * GM3_ROW_PAIRS * 2;
                 for (int p = 0; p < GM3_ROW_PAIRS; p++) {
@@ -927,6 +944,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
     int loaded_b = P[P_LOADED_B] > 0.0;
     double fsx = 0.0, fsy = 0.0, frx = 0.0, fry = 0.0, fcx = 0.0, fcy = 0.0;
     double q_sun = 0.0, q_ring = 0.0, q_pl_sum = 0.0, m_pl = 0.0, pe = 0.0, pd = 0.0;
+    double p_te = 0.0;   /* the profile error's power (has_te; the planets' loop) */
     double mp = P[P_MP], ip = P[P_IP];
     /* 3-D: the out-of-plane loads and the supports' remainder on every coordinate (f3), its outputs */
     const gm3_arrays_t *x3 = three_d ? d->x3 : NULL;
@@ -1063,6 +1081,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         double vel_r = erx * v[3] + ery * v[4] + zv * sa_r - ev * ca_r + rotv_r;
         double f_sd = 0.0, f_rd = 0.0, f_sb = 0.0, f_rb = 0.0;
         double kk3[4] = {0.0, 0.0, 0.0, 0.0};   /* 3-D: the flanks' contact stiffness (0: open) */
+        double fk4[4] = {0.0, 0.0, 0.0, 0.0};   /* the flanks' spring forces (the profile error's power) */
         x3_slice_t S3[4];   /* face slices: each flank's tilt and loads (sun A, sun B, ring A, ring B) */
         if (sl) memset(S3, 0, sizeof(S3));
         gmr_sums rs;   /* elastic ring: its deflection at this planet's mesh point */
@@ -1103,6 +1122,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 f_sd = sl ? x3_slices(x3, 0, da, vel_s, kk, c_s, always, &S3[0], &pe, &pd, energy)
                           : flank(da, vel_s, kk, c_s, always, &pe, &pd, energy);
                 kk3[0] = kk;
+                fk4[0] = sl ? S3[0].spring : kk * da;
             }
         }
         if (ba_r >= 0.0) {
@@ -1113,6 +1133,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 f_rd = sl ? x3_slices(x3, 1, da, vel_r, kk, c_r, always, &S3[2], &pe, &pd, energy)
                           : flank(da, vel_r, kk, c_r, always, &pe, &pd, energy);
                 kk3[2] = kk;
+                fk4[2] = sl ? S3[2].spring : kk * da;
             }
         }
         double esbx = L[L_ESB_X], esby = L[L_ESB_Y];
@@ -1128,6 +1149,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 f_sb = sl ? x3_slices(x3, 0, pen, -vel_sb, kb, c_s, always, &S3[1], &pe, &pd, energy)
                           : flank(pen, -vel_sb, kb, c_s, always, &pe, &pd, energy);
                 kk3[1] = kb;
+                fk4[1] = sl ? S3[1].spring : kb * pen;
             }
         }
         double erbx = L[L_ERB_X], erby = L[L_ERB_Y];
@@ -1145,7 +1167,20 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 f_rb = sl ? x3_slices(x3, 1, pen, -vel_rb, kb, c_r, always, &S3[3], &pe, &pd, energy)
                           : flank(pen, -vel_rb, kb, c_r, always, &pe, &pd, energy);
                 kk3[3] = kb;
+                fk4[3] = sl ? S3[3].spring : kb * pen;
             }
+        }
+        if (has_te) {
+            /* The profile error's power.  A flank's potential 1/2 k c^2 (per slice when sliced) depends on
+             * the mesh clock tau through e(tau) as well as through k(tau): the law takes both as prescribed
+             * (no reaction on the spins), so the error's rate does work from outside the equations,
+             * dV/de e' = -F_k e' on the drive flank (c = delta - e - b) and +F_k e' on the back flank
+             * (c = -(delta_b + b), delta_b holding -e), F_k the flank's spring force: into the external
+             * power (the stiffness's own share is the parametric work, counted apart: gm_summary.c).
+             * e' = de/dtau tau', tau' = Z_s (w_s - w_c) / 2 pi (sun mesh), -Z_r (w_r - w_c) / 2 pi (ring). */
+            double ev_s = gm_lookup_slope(ET + E_SUN * m, m, ts) * P[P_ZS] * phv_s * INV_TWO_PI;
+            double ev_r = -gm_lookup_slope(ET + E_RING * m, m, tr) * P[P_ZR] * phv_r * INV_TWO_PI;
+            p_te += (fk4[1] - fk4[0]) * ev_s + (fk4[3] - fk4[2]) * ev_r;
         }
         if (x3) {
             double F[4] = {f_sd, f_sb, f_rd, f_rb};
@@ -1219,7 +1254,8 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 if (energy) pd += cpr * relv_r * relv_r + cpt * relv_t * relv_t;
             }
         } else if (st3 && x3_at_stations(x3, 3 + k)) {
-            x3_station_bearing(d, q, v, 3 + k, rel_r, rel_t, relv_r, relv_t, f3, rec3, &pe, &pd, &fb_r, &fb_t, NULL);
+            x3_station_bearing(d, q, v, 3 + k, rel_r, rel_t, relv_r, relv_t, f3, rec3, &pe, &pd, &fb_r, &fb_t, NULL, NULL,
+                               NULL);
         } else {
             double pen_r, pen_t;
             if (dead_zone(rel_r, rel_t, gap_p, &pen_r, &pen_t)) {
@@ -1258,8 +1294,16 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         rec[9 * n + k] = -fb_t;
     }
 
-    /* Seed 000's topology: the carrier bearing between carrier and ring (an internal force), not
-     * to the housing; the carrier then has no housing bearing. */
+    double m_int = -(q_sun + q_ring + q_pl_sum + (q[6] * fsy - q[7] * fsx) + (q[3] * fry - q[4] * frx)
+                     + (xc * fcy - yc * fcx) + m_pl);
+
+    /* Seed 000's topology: the carrier bearing between carrier and ring, not to the housing; the carrier
+     * then has no housing bearing.  It loads the two members but not the carrier's equation (so after
+     * m_int): its law is in housing axes (stiffness and clearance there, the damper on the housing-frame
+     * relative rate), so its potential depends on theta_c and its Rayleigh function on theta_c', and in the
+     * Lagrange equation of theta_c those two terms cancel the moment (q_c - q_r) x F that the translations'
+     * equations bring in -- as for a housing bearing (docs/dynamics.md "The carrier equation").  The
+     * damper's share of that moment was unrecorded work (docs/three-d-dynamics.md, the numpy twin). */
     int cb_ring = P[P_CB_RING] > 0.0;
     if (cb_ring) {
         double fbx, fby;
@@ -1270,9 +1314,6 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         frx -= fbx;
         fry -= fby;
     }
-
-    double m_int = -(q_sun + q_ring + q_pl_sum + (q[6] * fsy - q[7] * fsx) + (q[3] * fry - q[4] * frx)
-                     + (xc * fcy - yc * fcx) + m_pl);
 
     /* Central members: housing bearings, shafts, gravity, unbalance. */
     double p_ext = 0.0, sh[3] = {0.0, 0.0, 0.0}, fx_tot[3], fy_tot[3];
@@ -1291,9 +1332,14 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
             hvy = hq[j][5];
         }
         double dxj = bqj ? q[3 * j] - bqj[0] : q[3 * j], dyj = bqj ? q[3 * j + 1] - bqj[1] : q[3 * j + 1];
-        if (st3 && x3_at_stations(x3, j))   /* 3-D: at the stations (rates in the housing frame, as the planar) */
+        if (st3 && x3_at_stations(x3, j)) {   /* 3-D: at the stations (rates in the housing frame, as the planar) */
+            /* the work their loads do from outside the record (x3_station_bearing's slip); not for a member
+             * seated on a flexible housing, whose seat moves the zero too (not derived yet) */
+            double slip[2] = {-w_c * q[3 * j + 1] + (bqj ? bqj[2] : 0.0), w_c * q[3 * j] + (bqj ? bqj[3] : 0.0)};
             x3_station_bearing(d, q, v, j, dxj, dyj, v[3 * j] - w_c * q[3 * j + 1] - hvx,
-                               v[3 * j + 1] + w_c * q[3 * j] - hvy, f3, rec3, &pe, &pd, &fbx, &fby, boj);
+                               v[3 * j + 1] + w_c * q[3 * j] - hvy, f3, rec3, &pe, &pd, &fbx, &fby, boj,
+                               seat_j ? NULL : slip, &p3ext);
+        }
         else if (bqj && !(cb_ring && j == GM_CARRIER))
             radial_bearing(Cj, cs, sn, w_c, dxj, dyj, v[3 * j] - bqj[2], v[3 * j + 1] - bqj[3], &pe, &pd, &fbx, &fby,
                            energy);
@@ -1438,6 +1484,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
     rec[b + R_SHAFT_S] = sh[2];
     rec[b + R_PE] = pe;
     if (x3) p_ext += p3ext;   /* the 3-D terms' works with no potential (x3_accelerations, x3_bore) */
+    if (has_te) p_ext += p_te;   /* the profile error's (the planets' loop) */
     if (energy && has_base_motion(U)) {
         /* a moving housing's loads on the translations (housing_frame_power) and on the spins: each
          * spin's equation carries -I W_z' (its speed relative to the housing), power -I W_z' times it */

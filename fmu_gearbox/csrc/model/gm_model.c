@@ -712,6 +712,20 @@ done:
     return rc;
 }
 
+/* The load a refused static start names: the output torque, and the speed too when its centripetal loads
+ * take a part in the deflection -- a planet's m_p r_c w_c^2 (w_c the carrier's speed) above 1 % of the
+ * torque's tangential share of a planet, T_out / (N r_c) (at 1e12 rpm the speed deflects the meshes,
+ * not the 200 N m). */
+static void load_text(const gm_arrays_t *d, const gm_model *m, const gm_options *o, char *out, size_t len) {
+    const double *P = d->P;
+    double w_c = m->omega[GM_CARRIER], rc = P[P_RC];
+    double centripetal = P[P_MP] * rc * w_c * w_c, share = rc > 0.0 ? o->output_torque_Nm / (d->n * rc) : 0.0;
+    if (centripetal > 0.01 * share)
+        snprintf(out, len, "output torque %.6g N m at %.6g rpm", o->output_torque_Nm, o->speed_rpm);
+    else
+        snprintf(out, len, "output torque %.6g N m", o->output_torque_Nm);
+}
+
 static int static_equilibrium(gm_model *m, const gm_options *o, const gm_gearset *gs, char *err, size_t errlen) {
     const gm_arrays_t *d = &m->d;
     int nq = d->nq, n = d->n, rc = 1;
@@ -829,12 +843,14 @@ static int static_equilibrium(gm_model *m, const gm_options *o, const gm_gearset
         }
         if (!(worst < 1e-6) || (pitch > 0.0 && deepest > STATIC_DEFLECTION_LIMIT * pitch)) {
             SOFT_FIRST();
+            char load[128];
+            load_text(d, m, o, load, sizeof load);
             gm_put(err, errlen, "static equilibrium: the load deflects the %s mesh by %.3g mm, %.3g base pitches "
                    "(base pitch %.3g mm)%s: a lumped mesh model holds for deflections far below a base pitch "
-                   "(limit %g); check the load (output torque %.6g N m) and the mesh stiffness",
+                   "(limit %g); check the load (%s) and the mesh stiffness",
                    mesh == 0 ? "sun-planet" : "ring-planet", 1e3 * deepest, pitch > 0.0 ? deepest / pitch : NAN,
                    1e3 * pitch, worst < 1e-6 ? "" : " and the static solution does not settle",
-                   STATIC_DEFLECTION_LIMIT, o->output_torque_Nm);
+                   STATIC_DEFLECTION_LIMIT, load);
             goto done;
         }
     }

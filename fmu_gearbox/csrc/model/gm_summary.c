@@ -122,14 +122,25 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
     }
 
     /* contact states and the parametric work of the time-varying stiffness (RunResult.contact,
-     * .parametric_work): flank A is compressed when delta_A > b_A, flank B when delta_B < -b_B */
+     * .parametric_work): flank A is compressed when delta_A > b_A, flank B when delta_B < -b_B.
+     * With a profile error (P_HAS_TE) the external power holds the error's power p = -/+ F_k e' of each
+     * flank (gm_kernel.c), whose trapezoid on the samples is replaced here by the step's exact form for the
+     * line law, -/+ 1/2 (F_k0 + F_k1) (e1 - e0) (flank A -, flank B +; F_k = k c): e(tau) is piecewise
+     * linear in the clock, so its sampled slope aliases into the trapezoid (at a steps-per-mesh dividing
+     * the table's samples every sample sits at the same place in a segment) where the difference of e
+     * does not.  Such a model keeps the mesh clock tau and its rate in the GS_PREV_K slots of flank A and
+     * B (the previous stiffness is looked up again from tau: the same number) and max(c, 0) in
+     * GS_PREV_C2; face slices keep the trapezoid (their spring force is not k c). */
     double tau[2] = {P[P_ZS] * (q[8] - q[2]) * INV_TWO_PI, -P[P_ZR] * (q[5] - q[2]) * INV_TWO_PI};
     const int off_a[2] = {P_BA_S, P_BA_R}, off_b[2] = {P_B_S, P_B_R}, scale_b[2] = {P_KB_S, P_KB_R};
-    const int table_a[2] = {K_SUN, K_RING}, table_b[2] = {K_SUN_BACK, K_RING_BACK};
+    const int table_a[2] = {K_SUN, K_RING}, table_b[2] = {K_SUN_BACK, K_RING_BACK}, table_e[2] = {E_SUN, E_RING};
     const int col_a[2] = {L_GS, L_GR}, col_b[2] = {L_GSB, L_GRB};
-    double w_param = 0.0;
+    const int has_te = P[P_HAS_TE] > 0.0, te_line = has_te && !(d->x3 && d->x3->slices);
+    double tauv[2] = {P[P_ZS] * (v[8] - v[2]) * INV_TWO_PI, -P[P_ZR] * (v[5] - v[2]) * INV_TWO_PI};
+    double w_param = 0.0, w_te = 0.0, dt = first ? 0.0 : t - s[GS_PREV_T];
     for (int mesh = 0; mesh < 2; mesh++) {
         int has_a = P[off_a[mesh]] >= 0.0, has_b = P[off_b[mesh]] >= 0.0;
+        const double *ET = d->ET + (size_t)table_e[mesh] * d->m;
         for (int k = 0; k < n; k++) {
             const double *L = d->PL + (size_t)k * GM_NL;
             double ca = rec[(4 + 2 * mesh) * n + k] - P[off_a[mesh]];
@@ -139,21 +150,51 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
             if (!drive && !back) s[GS_SEPARATION] += 1.0;
             else if (back && !drive) s[GS_BACK_ONLY] += 1.0;
             else if (back && drive) s[GS_WEDGING] += 1.0;
+            /* a profile error: the previous sample's clock and rate (flank A's and B's GS_PREV_K slots) */
+            double *pt = s + GS_BLOCK(n, GS_PREV_K + 2 * mesh) + k, *ptv = s + GS_BLOCK(n, GS_PREV_K + 2 * mesh + 1) + k;
+            double e0 = 0.0, e1 = 0.0, p0 = 0.0, p1 = 0.0;
+            if (te_line) {
+                e1 = gm_lookup(ET, d->m, tau[mesh] - L[col_a[mesh]]);
+                p1 = gm_lookup_slope(ET, d->m, tau[mesh] - L[col_a[mesh]]) * tauv[mesh];
+                if (!first) {
+                    e0 = gm_lookup(ET, d->m, *pt - L[col_a[mesh]]);
+                    p0 = gm_lookup_slope(ET, d->m, *pt - L[col_a[mesh]]) * *ptv;
+                }
+            }
             for (int fl = 0; fl < 2; fl++) {
                 if (!(fl == 0 ? has_a : has_b)) continue;
                 double c = fl == 0 ? ca : cb, c2 = c > 0.0 ? c * c : 0.0;
-                double kk = gm_lookup(d->KT + (size_t)(fl == 0 ? table_a[mesh] : table_b[mesh]) * d->m, d->m,
-                                   tau[mesh] - L[fl == 0 ? col_a[mesh] : col_b[mesh]]);
+                const double *KT = d->KT + (size_t)(fl == 0 ? table_a[mesh] : table_b[mesh]) * d->m;
+                double kk = gm_lookup(KT, d->m, tau[mesh] - L[fl == 0 ? col_a[mesh] : col_b[mesh]]);
                 if (fl == 1) kk *= P[scale_b[mesh]];
                 int slot = 2 * mesh + fl;
                 double *pk = s + GS_BLOCK(n, GS_PREV_K + slot) + k, *pc = s + GS_BLOCK(n, GS_PREV_C2 + slot) + k;
-                if (!first) w_param += 0.5 * (kk - *pk) * 0.5 * (c2 + *pc);
-                *pk = kk;
-                *pc = c2;
+                if (has_te) {
+                    double cpos = c > 0.0 ? c : 0.0;
+                    if (!first) {
+                        double k0 = gm_lookup(KT, d->m, *pt - L[fl == 0 ? col_a[mesh] : col_b[mesh]]);
+                        if (fl == 1) k0 *= P[scale_b[mesh]];
+                        w_param += 0.5 * (kk - k0) * 0.5 * (c2 + *pc * *pc);
+                        if (te_line) {
+                            double sign = fl == 0 ? -1.0 : 1.0, f0 = k0 * *pc, f1 = kk * cpos;
+                            w_te += sign * (0.5 * (f0 + f1) * (e1 - e0) - 0.5 * (f0 * p0 + f1 * p1) * dt);
+                        }
+                    }
+                    *pc = cpos;
+                } else {
+                    if (!first) w_param += 0.5 * (kk - *pk) * 0.5 * (c2 + *pc);
+                    *pk = kk;
+                    *pc = c2;
+                }
+            }
+            if (has_te) {
+                *pt = tau[mesh];
+                *ptv = tauv[mesh];
             }
         }
     }
     s[GS_W_PARAM] += w_param;
+    s[GS_W_EXT] += w_te;   /* the profile error's work: the step's form in place of its power's trapezoid */
 
     /* work of the shaft boundaries, the dampers and each member's shaft (trapezoidal rule) */
     int b = GM_R_PER_PLANET * n;

@@ -46,6 +46,20 @@ def _lookup(table: np.ndarray, tau):
     return table[i] + w * (table[j] - table[i])
 
 
+def _lookup_slope(table: np.ndarray, tau):
+    """The slope d/dtau [per cycle] of :func:`_lookup`'s interpolant at tau (its segment's)."""
+    m = table.shape[0]
+    i = np.minimum(np.floor((np.asarray(tau) - np.floor(tau)) * m).astype(np.int64), m - 1)
+    return (table[(i + 1) % m] - table[i]) * m
+
+
+def profile_error_rates(P, PL, ET, tau_s, tau_r, tauv_s, tauv_r):
+    """The profile errors' rates e' [m/s] per planet, sun and ring mesh, at the mesh clocks tau (cycles)
+    turning at tauv [cycles/s] (gm_kernel.c: the profile error's power)."""
+    return (_lookup_slope(ET[L.E_SUN], tau_s - PL[:, L.L_GS]) * tauv_s,
+            _lookup_slope(ET[L.E_RING], tau_r - PL[:, L.L_GR]) * tauv_r)
+
+
 def _cross(a, b):
     return a[0] * b[1] - a[1] * b[0]
 
@@ -204,6 +218,8 @@ def evaluate(q, v, tref, U, data, ks=None):
     f_sd = np.where(on_s, np.maximum(k_s * da_s + c_s * vel_s, floor), 0.0)
     f_rd = np.where(on_r, np.maximum(k_r * da_r + c_r * vel_r, floor), 0.0)
     pe = 0.5 * np.sum(np.where(on_s, k_s * da_s ** 2, 0.0) + np.where(on_r, k_r * da_r ** 2, 0.0))
+    spring = {"sd": np.where(on_s, k_s * da_s, 0.0), "rd": np.where(on_r, k_r * da_r, 0.0),
+              "sb": np.zeros(n), "rb": np.zeros(n)}   # the flanks' spring forces (the profile error's power)
     pd = np.sum(np.where(on_s, (f_sd - k_s * da_s) * vel_s, 0.0) + np.where(on_r, (f_rd - k_r * da_r) * vel_r, 0.0))
 
     f_sb = np.zeros(n)
@@ -222,6 +238,7 @@ def evaluate(q, v, tref, U, data, ks=None):
         pen = -(dl + b)
         on = (pen > 0.0) | always
         f = np.where(on, np.maximum(kb * pen - cm * vl, floor), 0.0)
+        spring[mesh + "b"] = np.where(on, kb * pen, 0.0)
         pe += 0.5 * np.sum(np.where(on, kb * pen ** 2, 0.0))
         pd -= np.sum(np.where(on, (f - kb * pen) * vl, 0.0))
         if mesh == "s":
@@ -271,7 +288,16 @@ def evaluate(q, v, tref, U, data, ks=None):
     # reaction on the carrier, back to carrier axes
     f_carrier = -np.array([np.sum(fb_r * psi_c - fb_t * psi_s), np.sum(fb_r * psi_s + fb_t * psi_c)])
 
-    # --- seed 000's topology: the carrier bearing between carrier and ring (an internal force) ---
+    # --- moment the internal forces exert on the carrier (Lagrange form, see module doc) -------
+    m_int = -(q_sun + q_ring + np.sum(q_pl)
+              + _cross(d[L.SUN], f_sun) + _cross(d[L.RING], f_ring) + _cross(d[L.CARRIER], f_carrier)
+              + np.sum((rc + zeta) * fe - eta * fz))
+
+    # --- seed 000's topology: the carrier bearing between carrier and ring ---------------------
+    # It loads both members but not the carrier's equation (so after m_int): its law is in housing
+    # axes, so its potential depends on theta_c and its damper on theta_c', and in the Lagrange
+    # equation of theta_c those terms cancel the moment (q_c - q_r) x F (docs/dynamics.md "The carrier
+    # equation"), as for a housing bearing.
     cb_ring = P[L.P_CB_RING] > 0.0
     if cb_ring:
         fb, e, p = _radial_bearing(C[L.CARRIER], d[L.CARRIER] - d[L.RING], dv[L.CARRIER] - dv[L.RING], cs, sn, w_c)
@@ -280,16 +306,15 @@ def evaluate(q, v, tref, U, data, ks=None):
         f_carrier = f_carrier + fb
         f_ring = f_ring - fb
 
-    # --- moment the internal forces exert on the carrier (Lagrange form, see module doc) -------
-    m_int = -(q_sun + q_ring + np.sum(q_pl)
-              + _cross(d[L.SUN], f_sun) + _cross(d[L.RING], f_ring) + _cross(d[L.CARRIER], f_carrier)
-              + np.sum((rc + zeta) * fe - eta * fz))
-
     # --- central members: housing bearings, shafts, gravity, unbalance -------------------------
     f_int = {L.CARRIER: f_carrier, L.RING: f_ring, L.SUN: f_sun}
     q_int = {L.CARRIER: 0.0, L.RING: q_ring, L.SUN: q_sun}
     shaft = np.zeros(3)
-    p_ext = 0.0
+    # the profile error's power: the flanks' potentials depend on the clock through e(tau) too, which the
+    # law takes as prescribed, so e' does work from outside: -F_k e' (drive), +F_k e' (back)
+    ev_s, ev_r = profile_error_rates(P, PL, ET, tau_s, tau_r, P[L.P_ZS] * phiv_rel[L.SUN] / TWO_PI,
+                                     -P[L.P_ZR] * phiv_rel[L.RING] / TWO_PI)
+    p_ext = float(np.sum((spring["sb"] - spring["sd"]) * ev_s + (spring["rb"] - spring["rd"]) * ev_r))
     f_tot = {}
     for j in range(3):
         if cb_ring and j == L.CARRIER:

@@ -40,9 +40,10 @@ What is not (refused by :func:`three_d_data`, naming the line): the elastic ring
 Nor the static start, the integrators, or Verlet's step-sampled rows of stepped waves
 (gm_evaluate_sampled): this evaluates at the tables (an RK4 row, or any smooth wave).
 
-``as_kernel`` (:func:`evaluate_3d`) reproduces the kernel where it departs from the derivation: found with
-this twin's record and the power balance (tests/physics/test_reference_3d.py; docs/three-d-dynamics.md
-"The numpy twin of the 3-D evaluation").
+The kernel's departures from the derivation that this twin's power balance found (a carrier bearing in the
+ring in the carrier's equation; the station bearings' work missing from the external power) are fixed in
+the kernel, which this twin now equals in the derivation's form (docs/three-d-dynamics.md "The numpy twin
+of the 3-D evaluation").
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ import numpy as np
 
 from ...errors import ParameterError
 from . import layout as L
-from .reference import TWO_PI, _clearance, _lookup, _radial_bearing, has_base_motion
+from .reference import TWO_PI, _clearance, _lookup, _lookup_slope, _radial_bearing, has_base_motion
 
 MESHES = ("sun", "ring")
 FLANKS = ("A", "B")
@@ -201,7 +202,7 @@ def _face_load_factor(c, th, kt, k, b):
     return math.sqrt(2.0 * g * b / c)
 
 
-def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
+def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
     """Accelerations and recorded values of the 3-D model at one state (q, v: 6 (N + 3) each, tref: the
     three reference angles, U: the inputs, layout.U_*).  ``data``: the planar arrays (KernelData);
     ``d3``: :func:`three_d_data` of the same model's gear-set text.
@@ -211,15 +212,11 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
     ``axial_mesh_force`` (N, 2: on the planet, sun and ring mesh [N]), ``tilting_moment`` (N, 2 [N m]),
     ``face_load_factor`` (N, 2), ``station_force`` (N + 3, 2: A, B [N]), ``axial_support_force`` (N + 3).
 
-    ``as_kernel``: reproduce the compiled kernel's two departures from the derivation (both found with
-    this twin by the power balance, docs/three-d-dynamics.md "The numpy twin of the 3-D evaluation"): the
-    carrier's equation takes the moment (q_c - q_r) x F of a carrier bearing in the ring (seed 000's
-    topology), which the Lagrange equation of theta_c does not have (that bearing's law lives in housing
-    axes: its potential's d/d theta_c and its damper's d/d theta_c' cancel the moment), and the record's
-    external power leaves out the work of the central members' station bearings (station_clearance_um)
-    that no recorded energy holds: the frame's moment of their spring force (which the remainder's
-    translation-tilt coupling has) and, in a misaligned bore, the moving zero's work (which the
-    remainder's has).  False (default): the derivation's."""
+    A carrier bearing in the ring (seed 000's topology) loads the two members but not the carrier's
+    equation (its law lives in housing axes: its potential's d/d theta_c and its damper's d/d theta_c'
+    cancel the moment (q_c - q_r) x F); the external power counts the central members' station bearings'
+    work from outside the record (their spring force's frame moment, a misaligned bore's moving zero) and
+    the profile error's (docs/three-d-dynamics.md "The numpy twin of the 3-D evaluation")."""
     P, Cm, PL, KT, ET, MODE = data.P, data.C, data.PL, data.KT, data.ET, data.MODE
     n, nb = d3.n, d3.n + 3
     q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
@@ -316,6 +313,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
     gear_of = {"sun": L.SUN, "ring": L.RING}
     r_base = {"sun": rbs, "ring": rbr}
     clock = {"sun": P[L.P_ZS] * phi_rel[L.SUN] / TWO_PI, "ring": -P[L.P_ZR] * phi_rel[L.RING] / TWO_PI}
+    clock_rate = {"sun": P[L.P_ZS] * phiv_rel[L.SUN] / TWO_PI, "ring": -P[L.P_ZR] * phiv_rel[L.RING] / TWO_PI}
     offsets = {("sun", "A"): P[L.P_BA_S], ("sun", "B"): P[L.P_B_S], ("ring", "A"): P[L.P_BA_R], ("ring", "B"): P[L.P_B_R]}
     damping = {"sun": P[L.P_CM_S], "ring": P[L.P_CM_R]}
     always = P[L.P_ALWAYS] > 0.0
@@ -360,6 +358,11 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
             # the static TE on the drive flank's clock (both flanks: the same tooth pair's error)
             te = _lookup(ET[L.E_SUN if mesh == "sun" else L.E_RING],
                          clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR])
+            # its rate: the flanks' potentials depend on the clock through e(tau), which the law takes as
+            # prescribed, so e' does work from outside the equations, dV/de e' = te_sign F_k e' (F_k the
+            # flank's spring force): into the external power (gm_kernel.c, the profile error's power)
+            te_rate = _lookup_slope(ET[L.E_SUN if mesh == "sun" else L.E_RING],
+                                    clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR]) * clock_rate[mesh]
             gat, pat = d3.oop(j), d3.oop(3 + k)
             x_oop = np.concatenate([q[gat:gat + 3], q[pat:pat + 3]])
             v_oop = np.concatenate([v[gat:gat + 3], v[pat:pat + 3]])
@@ -392,10 +395,11 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
                 if d3.face_slices:
                     if off < 0.0:
                         continue
-                    F, M, D, flank_khb, e, p = _sliced_flank(d3, mi, comp, rate, th, thv, drow @ x_oop, drow @ v_oop,
-                                                             kf, cm, always)
+                    F, M, D, flank_khb, e, p, spring = _sliced_flank(d3, mi, comp, rate, th, thv, drow @ x_oop,
+                                                                     drow @ v_oop, kf, cm, always)
                     pe += e
                     pd += p
+                    p_ext += te_sign * spring * te_rate
                     if fl == loaded:
                         khb[k, mi] = flank_khb
                     rec[keys[(mesh, fl)]][k] = F
@@ -418,6 +422,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
                     F = 0.0    # a contact cannot pull
                 pe += 0.5 * kf * comp * comp
                 pd += (F - kf * comp) * rate
+                p_ext += te_sign * kf * comp * te_rate
                 rec[keys[(mesh, fl)]][k] = F
                 # the planar loads -F grad: gear translation and torque, planet f_r, f_t, spin torque
                 f_gear[j] -= F * grad[:2]
@@ -478,7 +483,8 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
     # Its law is in housing axes (stiffness, clearance, the damper on the housing-frame relative rate), so
     # its potential depends on theta_c and its damper on theta_c': in the Lagrange equation of theta_c
     # those derivatives cancel the moment p x f it would take as an internal force (as a housing bearing's
-    # do), so it loads the two members and not the carrier's equation.  as_kernel: the kernel's form, in it.
+    # do), so it loads the two members and not the carrier's equation (the kernel's form since this twin
+    # found the difference).
     cb_ring = P[L.P_CB_RING] > 0.0
     f_cb = np.zeros(2)
     if cb_ring:
@@ -486,11 +492,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
         pe += e
         pd += p
         station_force[L.CARRIER] = _station_outputs(d3, L.CARRIER, fb, q, v)
-        if as_kernel:
-            f_carrier = f_carrier + fb
-            f_gear[L.RING] = f_gear[L.RING] - fb
-        else:
-            f_cb = fb
+        f_cb = fb
 
     # --- the carrier's equation takes the internal loads' moment (reference.py, docs/dynamics.md) -------
     def cross(p_, f_):
@@ -518,8 +520,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData, as_kernel: bool = False):
             fb, e, p, work = _station_bearing(d3, j, centre, rate, q, v, f3, station_force, bore, slip)
             pe += e
             pd += p
-            if not as_kernel:   # the frame's moment and the moving zero's work (the kernel counts neither)
-                p_ext += work
+            p_ext += work   # the frame's moment and the moving zero's work (x3_station_bearing's slip)
         else:
             fb, e, p = _radial_bearing(Cm[j], centre, centre_rate, cs, sn, w_c)
             pe += e
@@ -636,13 +637,13 @@ def _sliced_flank(d3, mi, comp, rate, th, thv, dq, dv, kf, cm, always):
     sum k_i s_i^2 = k_tilt k / k_mean (s_i = u_i sqrt(12 k_tilt / k_mean / (1 - 1/n^2))).  Slice i
     compresses by d_i = comp + sigma_h dq + th s_i and acts only while d_i > 0 (a contact cannot pull).
     Returns the flank force F = sum f_i, the moment M = sum f_i s_i, the halves' difference
-    D = sum sigma_h f_i, K_H-beta (the larger helix's peak over mean slice load; 0: open), the potential
-    and the damper power."""
+    D = sum sigma_h f_i, K_H-beta (the larger helix's peak over mean slice load; 0: open), the potential,
+    the damper power and the springs' force sum k_i d_i."""
     n, helices = d3.face_slices, d3.helices
     u = (np.arange(n) + 0.5) / n - 0.5
     offsets = u * math.sqrt(12.0 * d3.tilt_stiffness[mi] / d3.k_mean[mi] / (1.0 - 1.0 / n ** 2))
     k_i, c_i = kf / (n * helices), cm / (n * helices)
-    F = M = D = e = p = 0.0
+    F = M = D = e = p = spring = 0.0
     khb = 0.0
     for sigma in ((1.0, -1.0) if helices == 2 else (1.0,)):
         loads = np.zeros(n)
@@ -655,6 +656,7 @@ def _sliced_flank(d3, mi, comp, rate, th, thv, dq, dv, kf, cm, always):
             if f_i < 0.0 and not always:
                 f_i = 0.0
             loads[i] = f_i
+            spring += k_i * d_i
             e += 0.5 * k_i * d_i * d_i
             p += (f_i - k_i * d_i) * r_i
         F += loads.sum()
@@ -662,7 +664,7 @@ def _sliced_flank(d3, mi, comp, rate, th, thv, dq, dv, kf, cm, always):
         D += sigma * loads.sum()
         if loads.sum() > 0.0:
             khb = max(khb, loads.max() / loads.mean())
-    return F, M, D, khb, e, p
+    return F, M, D, khb, e, p, spring
 
 
 def _housing_power(m_xy, m_z, r, u, g, a0, om, om_dot):

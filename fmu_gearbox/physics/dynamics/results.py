@@ -433,14 +433,51 @@ class RunResult:
                 total[1:] += np.cumsum(dw.sum(axis=1))
         return total
 
+    def profile_error_step_correction(self) -> float:
+        """[J] to add to the trapezoid of the external power: with a profile error (static TE) the external
+        power holds the error's power -/+ F_k e' of each flank (flank A -, B +; F_k its spring force,
+        gm_kernel.c), whose trapezoid on the rows is replaced by the step's exact form
+        -/+ 1/2 (F_k0 + F_k1) (e1 - e0): e(tau) is piecewise linear in the clock, its sampled slope aliases
+        into the trapezoid where the difference of e does not (gm_summary.c does the same).  The line law
+        (F_k = k c); face slices keep the trapezoid (their spring force is not k c).  0 without an error."""
+        d = self.sim.data
+        P, PL, KT, ET = d.P, d.PL, d.KT, d.ET
+        if not P[L.P_HAS_TE] > 0.0 or self._face_sliced():
+            return 0.0
+        from .reference import _lookup, _lookup_slope
+        q, v, t = self.r["q"], self.r["v"], self.r["t"]
+        clocks = (P[L.P_ZS] * (q[:, 8] - q[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (q[:, 5] - q[:, 2]) / (2 * math.pi))
+        rates = (P[L.P_ZS] * (v[:, 8] - v[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (v[:, 5] - v[:, 2]) / (2 * math.pi))
+        total = 0.0
+        for tau, tauv, flanks, e_row, e_col in zip(clocks, rates, self.compressions(), (L.E_SUN, L.E_RING),
+                                                   (L.L_GS, L.L_GR)):
+            arg = tau[:, None] - PL[None, :, e_col]   # both flanks: the drive flank's clock (gm_kernel.c)
+            e = _lookup(ET[e_row], arg)
+            e_rate = _lookup_slope(ET[e_row], arg) * tauv[:, None]
+            for (comp, k_row, k_col), sign, scale in zip(flanks, (-1.0, 1.0), (1.0, P[L.P_KB_S] if e_row == L.E_SUN
+                                                                               else P[L.P_KB_R])):
+                if comp is None:
+                    continue
+                force = scale * _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col]) * np.maximum(comp, 0.0)
+                step = 0.5 * (force[1:] + force[:-1]) * np.diff(e, axis=0)
+                trapezoid = 0.5 * (force[1:] * e_rate[1:] + force[:-1] * e_rate[:-1]) * np.diff(t)[:, None]
+                total += sign * float(np.sum(step - trapezoid))
+        return total
+
+    def _face_sliced(self) -> bool:
+        if self.sim.three_d_columns is None:
+            return False
+        from .. import model3d as m3
+        return bool(m3.stage3d(self.sim.gearset).face_slices)
+
     def power_balance(self) -> dict:
-        """Energy bookkeeping over the kept window: external work (the shafts', and under base motion
-        the moving housing's loads' and gravity's) vs dissipation and the change of stored energy.
-        The parametric work of time-varying stiffness is counted apart (parametric_work); unbalance
-        is not counted and shows up in the error."""
+        """Energy bookkeeping over the kept window: external work (the shafts', under base motion the
+        moving housing's loads' and gravity's, and a profile error's: profile_error_step_correction) vs
+        dissipation and the change of stored energy.  The parametric work of time-varying stiffness is
+        counted apart (parametric_work); unbalance is not counted and shows up in the error."""
         t = self.r["t"]
         p_ext, p_d = self.r["external_power"], self.r["dissipated_power"]
-        w_ext = _trapz(p_ext, t)
+        w_ext = _trapz(p_ext, t) + self.profile_error_step_correction()
         w_d = _trapz(p_d, t)
         e = self.r["kinetic_energy"] + self.r["potential_energy"]
         d_e = e[-1] - e[0]
