@@ -246,6 +246,36 @@ def test_compiled_kernel_equals_numpy_reference_with_the_carrier_bearing_on_the_
     _assert_twins_agree(runs[0], *(sim.rows() for sim in runs))
 
 
+def test_the_numpy_twins_run_does_not_depend_on_the_cut_into_calls():
+    """The twin resumes a smooth-wave Verlet run across calls at the last step's predicted
+    velocities, as the kernel does (reference._tail_mark, gm_kernel.c tail_mark;
+    tests/physics/test_verlet_resume.py holds the kernel): six calls equal one, where restarting at
+    the true velocities moved the dampers' forces by c h (a_n+1 - a_n) / 2 at every cut.  A state set
+    between calls restarts from the true velocities."""
+    gs = gearset(mesh__sun_planet__backlash_um=20.0)
+    opts = SimulationOptions(input_member="sun", speed_rpm=4000.0, output_torque_Nm=300.0, gravity_m_s2="horizontal")
+    one, cut = Simulator(gs, opts, use_reference=True), Simulator(gs, opts, use_reference=True)
+    one.advance(3 * one.mesh_period_s)
+    for _ in range(6):
+        cut.advance(0.5 * cut.mesh_period_s)
+    state = 1 + 2 * one.n_q
+    assert np.allclose(cut.rows()[:, :state], one.rows()[:, :state], rtol=0.0,
+                       atol=1e-13 * np.max(np.abs(one.rows()[:, :state])))
+    assert np.array_equal(cut.get_state()[1:state], one.get_state()[1:state])
+    # the same state set from outside: a fresh run from it, not the resumed one
+    fresh, resumed = Simulator(gs, opts, use_reference=True), Simulator(gs, opts, use_reference=True)
+    for sim in (fresh, resumed):
+        sim.advance(one.mesh_period_s)
+    s = resumed.get_state()
+    s[1] *= 1.0 + 1e-12
+    resumed.set_state(s)
+    start = Simulator(gs, opts, use_reference=True)
+    start.set_state(s)
+    resumed.advance(one.mesh_period_s)
+    start.advance(one.mesh_period_s)
+    assert np.array_equal(resumed.get_state()[1:state], start.get_state()[1:state])
+
+
 def test_same_inputs_give_bit_identical_outputs_and_state_restore_is_exact():
     gs = gearset(mesh__sun_planet__model="rectangular", mesh__sun_planet__backlash_um=20.0)
     opts = SimulationOptions(input_member="sun", speed_rpm=4000.0, output_torque_Nm=500.0, gravity_m_s2="horizontal")

@@ -26,6 +26,7 @@ It stays explicit: theta_c'' is computed first, then every other acceleration.
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import numpy as np
@@ -753,7 +754,7 @@ def integrate(state, t0, h, n_steps, U, data, record_every=1, method="verlet", a
     rows = []
     n = data.PL.shape[0]
     hits = []
-    if getattr(data, "jumps", None) and len(aux) > L.aux_resume_offset(n):
+    if len(aux) > L.aux_resume_offset(n):
         aux[L.aux_resume_offset(n)] = 0.0      # RK4 restarts from the true velocities
     for k in range(n_steps):
         t = t0 + k * h
@@ -885,6 +886,16 @@ class _SubSteps:
         self.jlo[i] = j
 
 
+def _tail_mark(q, v) -> float:
+    """A number in [1, 2) drawn from the bits of (q, v): Verlet's tail is used only by the call that
+    starts from the state it was written with (gm_kernel.c tail_mark, there an FNV-1a hash; any
+    hash of the bits does: a state set from outside between calls restarts from the true
+    velocities)."""
+    digest = hashlib.blake2b(np.ascontiguousarray(q, float).tobytes() + np.ascontiguousarray(v, float).tobytes(),
+                             digest_size=8).digest()
+    return 1.0 + (int.from_bytes(digest, "little") >> 12) * 2.0 ** -52
+
+
 def _integrate_verlet(state, t0, h, n_steps, U, data, record_every, aux, instants=None):
     nq = data.n_q
     q, v, tref = state[:nq].copy(), state[nq:2 * nq].copy(), state[2 * nq:2 * nq + 3].copy()
@@ -896,10 +907,11 @@ def _integrate_verlet(state, t0, h, n_steps, U, data, record_every, aux, instant
     ks = st.ks if jumps else None
     fcol = "f_sun_back" if data.P[L.P_LOADED_B] > 0.0 else "f_sun"
     fkeys = (fcol, fcol.replace("sun", "ring"))
-    # a stepped-wave model continues the last call's step sequence from the velocities its last
-    # step evaluated at (gm_kernel.c: the run does not depend on where the calls cut it)
+    # a call continues the last call's step sequence from the velocities its last step evaluated
+    # at, smooth and stepped waves alike (gm_kernel.c: the run does not depend on where the calls
+    # cut it), when its state is the one the last call closed with (_tail_mark)
     tail = L.aux_resume_offset(n)
-    resume = jumps and len(aux) > tail + nq and aux[tail] > 0.0
+    resume = len(aux) > tail + nq and aux[tail] > 0.0 and aux[tail] == _tail_mark(q, v)
     if resume:
         v_last = aux[tail + 1:tail + 1 + nq].copy()
         a, rec = evaluate(q, v_last, tref, U, data, ks)
@@ -915,7 +927,7 @@ def _integrate_verlet(state, t0, h, n_steps, U, data, record_every, aux, instant
                 a_row, rec = evaluate_sampled(q, v, tref, U, data, h)
                 rows.append(record_row(t0 + k * h, q, v, a_row, rec))
             else:
-                if k > 0:
+                if k > 0 or resume:    # a row reads the true velocities (a resumed call opened at others)
                     _, rec = evaluate(q, v, tref, U, data)
                 rows.append(record_row(t0 + k * h, q, v, a, rec))
         hits = []
@@ -963,8 +975,8 @@ def _integrate_verlet(state, t0, h, n_steps, U, data, record_every, aux, instant
         _fold_jumps(aux, n, hits, 1)
         track_maxima(aux, q, rec_end, data.P)
         _fold_jumps(aux, n, hits, 0)
-    if jumps and len(aux) > tail + nq and n_steps > 0:
-        aux[tail] = 1.0
+    if len(aux) > tail + nq and n_steps > 0:
+        aux[tail] = _tail_mark(q, v)
         aux[tail + 1:tail + 1 + nq] = v_pred
     out = np.concatenate([q, v, tref])
     return out, (np.array(rows) if rows else np.zeros((0, 0)))
