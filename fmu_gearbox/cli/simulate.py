@@ -688,8 +688,11 @@ def _warn_unresolved(summary: dict, args) -> None:
     err = summary.get("power_balance_error")
     if err is None or not abs(err) > POWER_BALANCE_WARNING:
         return
-    sep = summary.get("contact", {}).get("separation_fraction")
-    why = f" (the teeth separate {100 * sep:.3g} % of the time)" if sep else ""
+    contact = summary.get("contact", {})
+    parts = [f"{words} {100 * contact[key]:.3g} %" for key, words in
+             (("separation_fraction", "the teeth separate"), ("back_side_fraction", "touch on their back sides"))
+             if contact.get(key)]
+    why = f" ({' and '.join(parts)} of the time)" if parts else ""
     print(f"warning: the power balance misses by {100 * abs(err):.3g} % of the input work{why}: the steps do "
           f"not resolve this run; rerun with a larger --steps-per-mesh (now {args.steps_per_mesh}) or check the "
           f"input", file=sys.stderr)

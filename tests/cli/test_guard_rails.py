@@ -297,3 +297,23 @@ def test_guard_rail(places, tmp_path, capsys, monkeypatch, argv, where, code, fr
         assert (tmp_path / "notes.mcap").read_text() == "my notes\n"
     if where == "here-empty":        # the missing FMU was found before anything was built
         assert not (places["root"] / "empty" / "exports").exists()
+
+
+HAMMERING = ["simulate", "peng2022-loop", "--speed-rpm", "3000", "--output-torque-Nm", "200", "--duration", "0.01",
+             "--set", "mesh.sun_planet.profile_error_um=[1000]", "--set", "mesh.ring_planet.profile_error_um=[1000]",
+             "--set", "mesh.sun_planet.backlash_um=5", "--set", "mesh.ring_planet.backlash_um=5",
+             "--set", "mesh.sun_planet.model=rectangular", "--json"]
+
+
+def test_a_run_its_steps_do_not_resolve_is_warned_about_and_a_finer_one_is_not(capsys):
+    """The warning follows the power balance (cli/simulate.py POWER_BALANCE_WARNING): back-side
+    impacts at 64 steps per mesh miss it by tens of per cent, at 1024 by a fraction of one."""
+    assert main(HAMMERING) == 0
+    captured = capsys.readouterr()
+    err = json.loads(captured.out)["power_balance_error"]
+    assert abs(err) > 0.05
+    assert "warning: the power balance misses by" in captured.err and "--steps-per-mesh (now 64)" in captured.err
+    assert main(HAMMERING + ["--steps-per-mesh", "1024"]) == 0
+    captured = capsys.readouterr()
+    assert abs(json.loads(captured.out)["power_balance_error"]) < 0.02
+    assert "warning" not in captured.err
