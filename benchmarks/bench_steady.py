@@ -18,7 +18,9 @@ contact loss at this load).  For each:
    mesh periods) of a ladder whose error at the same speeds is at most the harmonic balance's
    (or the finest of the ladder, which is then said).
 3. Both over the 200 speeds: wall time (the best of three runs each), the ratio, and the largest
-   difference between them.
+   difference between them; the harmonic balance with its default floquet_accuracy ('verdict':
+   the coarse monodromy where it decides the verdict) and, alternating with it in each round,
+   with 'full' (today's analysis at every point): its ratio, and how far their results are.
 
     .venv/bin/python benchmarks/bench_steady.py            # ~5-10 min on 2 cores
     .venv/bin/python benchmarks/bench_steady.py --quick    # 20 speeds
@@ -122,14 +124,17 @@ def error(a, b) -> float:
     return float(max(d_rms.max(), d_peak.max()))
 
 
-def time_sweep(lo: float, hi: float, n_speeds: int, common: dict) -> dict:
+def time_sweep(lo: float, hi: float, n_speeds: int, common: dict, accuracy: str | None = None) -> dict:
     """One harmonic-balance sweep of n_speeds over mesh frequencies lo..hi [Hz]: wall and processor
-    time, the Floquet analysis's share (wall), the largest multipliers and alternating RMS."""
+    time, the Floquet analysis's share (wall), the largest multipliers and alternating RMS.
+    ``accuracy``: SteadyOptions.floquet_accuracy (None: the default -- also of a baseline without
+    the option)."""
     speeds = [rpm(f) for f in np.linspace(lo, hi, n_speeds)]
+    opts = (SteadyOptions(harmonics=HB_HARMONICS) if accuracy is None
+            else SteadyOptions(harmonics=HB_HARMONICS, floquet_accuracy=accuracy))
     t0, c0 = time.perf_counter(), time.process_time()
     with _timed(Problem, "_sampled_floquet") as floquet_s:
-        fr = frequency_response(PRESET, speeds, TORQUE_NM, options=SteadyOptions(harmonics=HB_HARMONICS),
-                                method="sweep", **common)
+        fr = frequency_response(PRESET, speeds, TORQUE_NM, options=opts, method="sweep", **common)
     cpu, wall = time.process_time() - c0, time.perf_counter() - t0
     return {"wall_s": wall, "cpu_s": cpu, "floquet_s": floquet_s[0], "fr": fr}
 
@@ -175,7 +180,7 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
     # its speed to others' processes
     # its processor time too (both sides run on one thread: what the work costs, whatever the
     # others' load)
-    hb_s = td_s = hb_cpu = td_cpu = base_s = base_cpu = own_s = own_cpu = np.inf
+    hb_s = td_s = hb_cpu = td_cpu = base_s = base_cpu = own_s = own_cpu = full_s = full_cpu = np.inf
     base = None
     for _ in range(REPEATS):
         run = time_sweep(lo, hi, n_speeds, common)
@@ -183,6 +188,11 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
         hb_cpu = min(hb_cpu, run["cpu_s"])
         if run["wall_s"] < hb_s:
             hb_s, hb_floquet_s = run["wall_s"], run["floquet_s"]
+        # floquet_accuracy='full' (every point's analysis from today's groups) right after it
+        full = time_sweep(lo, hi, n_speeds, common, accuracy="full")
+        full_cpu = min(full_cpu, full["cpu_s"])
+        if full["wall_s"] < full_s:
+            full_s, full_floquet_s = full["wall_s"], full["floquet_s"]
         if baseline:
             # the older version's sweep right after this one's: the same load on both
             base = baseline_sweep(baseline, lo, hi, n_speeds)
@@ -221,6 +231,13 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
            "td_first_version_rung": first, "td_first_version_rung_s": td_first_s,
            "ratio_first_version_rung": None if td_first_s is None else td_first_s / hb_s,
            "hb_sweep_floquet_s": hb_floquet_s,
+           "coarse_points": int(sum(p.stability.coarse for p in fr.points)),
+           "full_sweep_s": full_s, "full_sweep_cpu_s": full_cpu, "full_sweep_floquet_s": full_floquet_s,
+           "ratio_full": td_s / full_s, "ratio_full_cpu": td_cpu / full_cpu,
+           "full_verdicts_same": bool(np.array_equal(full["fr"].stable, fr.stable)),
+           "full_max_multiplier_difference": float(np.max(np.abs(full["fr"].max_multiplier - fr.max_multiplier))),
+           "full_alternating_rms_difference": float(np.max(np.abs(full["fr"].alternating_rms_N
+                                                                  - fr.alternating_rms_N))),
            "hb_arclength_s": arc_s, "hb_arclength_points": len(fr_arc.points), "arclength_stopped": fr_arc.stopped,
            "unstable_points": int(np.sum(~fr.stable)), "points_with_contact_loss":
                int(sum(p.loss_fraction.max() > 0 for p in fr.points))}
@@ -251,7 +268,12 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
     if td_first_s is not None:
         print(f"  time integration at the first version's rung {first}: {td_first_s:.2f} s -> ratio "
               f"{td_first_s / hb_s:.1f}x")
-    print(f"  of the harmonic balance sweep, the Floquet analysis: {hb_floquet_s:.2f} s")
+    print(f"  of the harmonic balance sweep, the Floquet analysis: {hb_floquet_s:.2f} s "
+          f"({out['coarse_points']} of {len(fr.points)} points judged by the coarse monodromy)")
+    print(f"  floquet_accuracy='full' in the same run: {full_s:.2f} s wall (Floquet {full_floquet_s:.2f} s) / "
+          f"{full_cpu:.2f} s processor -> ratio {td_s / full_s:.1f}x / {td_cpu / full_cpu:.1f}x; verdicts the same: "
+          f"{out['full_verdicts_same']}, largest multiplier {out['full_max_multiplier_difference']:.1e} and "
+          f"alternating RMS {out['full_alternating_rms_difference']:.1e} N apart")
     print(f"  arclength curve over the range: {arc_s:.2f} s, {len(fr_arc.points)} points {fr_arc.stopped}")
     if base is not None:
         print(f"  baseline {baseline}: sweep {base_s:.2f} s wall / {base_cpu:.2f} s processor -> ratio "

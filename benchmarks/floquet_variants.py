@@ -21,16 +21,24 @@ every verdict (classify) agrees with the reference's.  Variants:
   - a reduced basis: the r slowest modes of the period-mean first-order matrix (by decay rate),
     the monodromy of the oblique projection on them (Galerkin), and with the discarded modes
     eliminated quasi-statically (A_ss - A_sf A_ff^-1 A_fs), every sample,
+  - coarse-then-refine (SteadyOptions.floquet_accuracy='verdict', the fifth round): groups of
+    up to floquet.COARSE_GROUP samples first, kept where the largest counted modulus is below
+    1 - floquet.COARSE_MARGIN and no contact changes; else today's groups of 9 -- the coarse
+    error at the accepted points, the refined points' as today's, and the distance of the
+    accepted points' modulus to 1 against that error (``coarse_then_refine``, also over the two
+    ranges of bench_steady.py at 200 speeds each, and the sweep's own as it runs in that mode),
   - fourth-order steps over G sample-to-sample intervals of the period (speeds without a contact
     change; with one, today's groups of 9): the three-point Magnus step (one exponential and one
     commutator an interval) and the commutator-free step (two exponentials), ``fourth_order``;
     their order is checked first on the damped Mathieu equation against tight integration.
 
-    .venv/bin/python benchmarks/floquet_variants.py        # ~2-3 min on 2 cores
+    .venv/bin/python benchmarks/floquet_variants.py        # ~3-4 min on 2 cores
+    .venv/bin/python benchmarks/floquet_variants.py --coarse-only    # the coarse-then-refine rows
 """
 
 from __future__ import annotations
 
+import sys
 import time
 
 import numpy as np
@@ -40,7 +48,9 @@ from scipy.linalg import expm
 from bench_steady import HB_HARMONICS, PRESET, TORQUE_NM, overrides, rpm
 from fmu_gearbox.physics.steady import SteadyOptions, frequency_response
 from fmu_gearbox.physics.steady.api import Problem
-from fmu_gearbox.physics.steady.floquet import classify, expm_batch, floquet, groups, monodromy, ordered_product
+from fmu_gearbox.physics.steady.api import FLOQUET_GROUP, FLOQUET_MESH_SAMPLES
+from fmu_gearbox.physics.steady.floquet import (COARSE_GROUP, COARSE_MARGIN, COARSE_MESH_SAMPLES, classify,
+                                                expm_batch, floquet, groups, monodromy, ordered_product)
 
 GROUPS = (9, 11, 13, 15, 17, 21)
 REDUCED = (24, 28, 30)
@@ -48,19 +58,21 @@ FOURTH_ORDER = (("magnus", 6), ("magnus", 12), ("commutator-free", 3), ("commuta
                 ("commutator-free", 6), ("commutator-free", 12))
 
 
-def collect(lo_hz=20.0, hi_hz=380.0, speeds=73) -> list[dict]:
-    """The all-samples Jacobians and contact state of each solution of a sweep."""
+def collect(lo_hz=20.0, hi_hz=380.0, speeds=73, accuracy="full") -> list[dict]:
+    """The all-samples Jacobians and contact state of each solution of a sweep (its own analysis
+    with SteadyOptions.floquet_accuracy = ``accuracy``: "sweep", "sweep_coarse")."""
     out = []
     original = Problem._sampled_floquet
 
-    def capture(self, g, X, lin, speed, contact=None):
+    def capture(self, g, X, lin, speed, contact=None, coarse=False):
         b, T = self.basis, g.period(speed)
         t, x, v = b.tau * T, b.phi @ X, (b.dphi @ X) / T
         _, Jx, Jv = g.jacobians(t, x, v, speed, central=False)
         state = g.contact_state(t, x, v, speed) if contact is None else contact
-        stab = original(self, g, X, lin, speed, contact)
+        stab = original(self, g, X, lin, speed, contact, coarse)
         out.append({"mesh_hz": speed * 68.0 / 60.0, "Jx": Jx, "Jv": Jv, "T": T, "contact": state,
-                    "sweep": stab.multipliers})
+                    "sweep": stab.multipliers, "sweep_coarse": stab.coarse, "zero_modes": g.zero_modes,
+                    "samples": b.samples, "periods": g.periods})
         return stab
 
     record = Problem.record
@@ -77,7 +89,8 @@ def collect(lo_hz=20.0, hi_hz=380.0, speeds=73) -> list[dict]:
     Problem._sampled_floquet, Problem.record = capture, converged_only
     try:
         fr = frequency_response(PRESET, [rpm(f) for f in np.linspace(lo_hz, hi_hz, speeds)], TORQUE_NM,
-                                options=SteadyOptions(harmonics=HB_HARMONICS), method="sweep",
+                                options=SteadyOptions(harmonics=HB_HARMONICS, floquet_accuracy=accuracy),
+                                method="sweep",
                                 input_member="carrier", overrides=overrides())
     finally:
         Problem._sampled_floquet, Problem.record = original, record
@@ -198,7 +211,82 @@ def timing(d: dict, rounds: int = 9, calls: int = 100) -> None:
           + ", ".join(f"{name} {1e3 * t:.3f} ms" for name, t in best.items()))
 
 
+def coarse_then_refine(data: list[dict], label: str, margin: float = COARSE_MARGIN) -> dict:
+    """The coarse-then-refine analysis at each solution, as Problem._sampled_floquet does it with
+    floquet_accuracy='verdict' (from the all-samples Jacobians: the same samples' values), against
+    the all-samples monodromy: accepted (the coarse groups' analysis kept) or refined (today's)."""
+    acc, ref_rows, gaps = [], [], []
+    for d in data:
+        Jx, Jv, T, state, zm = d["Jx"], d["Jv"], d["T"], d["contact"], d["zero_modes"]
+        ref = np.linalg.eigvals(monodromy(Jx, Jv, T))
+        largest = max(1, min(FLOQUET_GROUP, d["samples"] // (FLOQUET_MESH_SAMPLES * d["periods"])))
+        size = max(1, min(COARSE_GROUP, d["samples"] // (COARSE_MESH_SAMPLES * d["periods"])))
+        if size > largest and not np.any(state != state[0]):
+            idx, spans = groups(state, size)
+            mu = np.linalg.eigvals(monodromy(Jx[idx], Jv[idx], T, spans))
+            lead = classify(mu, zm).max_modulus
+            if lead < 1.0 - margin:
+                err = abs(lead - classify(ref, zm).max_modulus)
+                acc.append((*deviations(mu, ref), err, 1.0 - lead, len(idx),
+                            classify(mu, zm).stable == classify(ref, zm).stable))
+                gaps.append((d["mesh_hz"], lead))
+                continue
+        idx, spans = groups(state, largest)
+        mu = np.linalg.eigvals(monodromy(Jx[idx], Jv[idx], T, spans))
+        ref_rows.append((*deviations(mu, ref), classify(mu, zm).stable == classify(ref, zm).stable, len(idx)))
+    out = {"label": label, "points": len(data), "accepted": len(acc), "refined": len(ref_rows)}
+    text = f"coarse-then-refine, {label}: {len(data)} solutions, {len(acc)} accepted"
+    if acc:
+        a = np.array(acc, dtype=float)
+        out.update({"accepted_moduli": a[:, 0].max(), "accepted_multipliers": a[:, 1].max(),
+                    "accepted_lead": a[:, 2].max(), "accepted_closest_to_1": a[:, 3].min(),
+                    "accepted_exponentials": int(a[:, 4].max()), "accepted_verdicts_agree": int(a[:, 5].sum())})
+        text += (f" (exponentials {int(a[:, 4].min())}-{int(a[:, 4].max())}; six largest moduli {a[:, 0].max():.1e}, "
+                 f"multipliers {a[:, 1].max():.1e}, the largest counted modulus {a[:, 2].max():.1e} off the "
+                 f"all-samples monodromy's; closest to 1: 1 - {a[:, 3].min():.2e}, {a[:, 3].min() / max(a[:, 2].max(), 1e-300):.0f}"
+                 f" times the largest error; verdicts agree {int(a[:, 5].sum())}/{len(a)})")
+    if ref_rows:
+        r = np.array(ref_rows, dtype=float)
+        out.update({"refined_moduli": r[:, 0].max(), "refined_multipliers": r[:, 1].max(),
+                    "refined_verdicts_agree": int(r[:, 2].sum())})
+        text += (f"; {len(r)} refined (today's groups, exponentials {int(r[:, 3].min())}-{int(r[:, 3].max())}: "
+                 f"moduli {r[:, 0].max():.1e}, multipliers {r[:, 1].max():.1e}, verdicts agree {int(r[:, 2].sum())}/{len(r)})")
+    print(text)
+    return out
+
+
+def sweep_modes(lo_hz: float, hi_hz: float, speeds: int) -> None:
+    """The sweep's own analyses with floquet_accuracy='verdict' and 'full' over the same speeds:
+    how many points the coarse analysis judged, and how far the two modes' results are apart."""
+    runs = {}
+    for accuracy in ("full", "verdict"):
+        runs[accuracy] = frequency_response(PRESET, [rpm(f) for f in np.linspace(lo_hz, hi_hz, speeds)], TORQUE_NM,
+                                            options=SteadyOptions(harmonics=HB_HARMONICS, floquet_accuracy=accuracy),
+                                            method="sweep", input_member="carrier", overrides=overrides())
+    full, verdict = runs["full"], runs["verdict"]
+    coarse = np.array([p.stability.coarse for p in verdict.points])
+    same = [np.array_equal(a.stability.multipliers, b.stability.multipliers)
+            for a, b, c in zip(full.points, verdict.points, coarse) if not c]
+    print(f"the sweep's own, {lo_hz:g}-{hi_hz:g} Hz, {speeds} speeds: {int(coarse.sum())} judged by the coarse "
+          f"analysis; verdicts the same {int(np.sum(full.stable == verdict.stable))}/{len(full.points)}; "
+          f"largest modulus {np.max(np.abs(full.max_multiplier - verdict.max_multiplier)):.1e} apart, "
+          f"{np.max(np.abs(full.max_multiplier - verdict.max_multiplier)[~coarse], initial=0.0):.1e} at the refined; "
+          f"refined multipliers identical at {sum(same)}/{len(same)}; alternating RMS "
+          f"{np.max(np.abs(full.alternating_rms_N - verdict.alternating_rms_N)) / np.max(full.alternating_rms_N):.1e}"
+          f" (of the largest) apart")
+
+
+def coarse_rows() -> None:
+    for lo, hi in ((20.0, 120.0), (300.0, 420.0)):
+        coarse_then_refine(collect(lo, hi, 200), f"bench_steady's {lo:g}-{hi:g} Hz, 200 speeds")
+        sweep_modes(lo, hi, 200)
+
+
 def main() -> None:
+    if "--coarse-only" in sys.argv:
+        coarse_then_refine(collect(), "20-380 Hz, 73 speeds")
+        coarse_rows()
+        return
     mathieu_order()
     data = collect()
     # the sweep's own analysis as it runs (Problem._sampled_floquet: groups of 9, df/dx fresh,
@@ -246,6 +334,8 @@ def main() -> None:
             text += (f"; {int(off.sum())} speeds overflow or off by more than 1e-2, at {hz.min():.0f}-{hz.max():.0f} Hz"
                      + (f" (the others: {rest[:, 1].max():.1e}, {rest[:, 2].max():.1e})" if len(rest) else ""))
         print(text + f"; verdicts agree {int(a[:, 3].sum())}/{len(a)}")
+    coarse_then_refine(data, "20-380 Hz, 73 speeds")
+    coarse_rows()
     for hz in (70.0, 150.0):
         timing(min(data, key=lambda d: abs(d["mesh_hz"] - hz)))
 

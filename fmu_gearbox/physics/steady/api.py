@@ -25,7 +25,7 @@ import numpy as np
 from ...errors import ParameterError, SimulationError, type_name
 from .balance import HarmonicBalance
 from .blas_threads import single_blas_thread
-from .floquet import Floquet, floquet, groups
+from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MESH_SAMPLES, COARSE_MIN_SAMPLES, Floquet, floquet, groups
 from .gear import GearSystem
 from .harmonics import Basis, harmonic_set
 from .resume import arclength_curve
@@ -58,7 +58,13 @@ class SteadyOptions:
     1 / (k T), harmonics.harmonic_set; the samples, given or by default, k times those of T, at the
     same instants): k = 2 is the period-doubled orbit a multiplier through -1 creates (its
     statistics and Floquet multipliers are over k T; a T-periodic orbit's are the k-th powers of
-    its own, docs/steady-state.md "Subharmonic orbits")."""
+    its own, docs/steady-state.md "Subharmonic orbits").  ``floquet_accuracy`` (with 'sampled'):
+    'full' -- every point's monodromy from groups of up to 9 samples (the six largest multipliers
+    within 1e-5 of the all-samples monodromy's); 'verdict' -- first a coarse one from groups of up
+    to 19 (half the exponentials and Jacobians), kept where its largest modulus is below
+    1 - 1e-2 and no contact changes over the period (then ``stability.coarse``: the multipliers
+    within floquet.COARSE_ERROR of the all-samples monodromy's, the verdict the same), else
+    'full' (docs/steady-state.md "Speed")."""
 
     harmonics: int = DEFAULT_HARMONICS
     sidebands: int = 2
@@ -68,6 +74,7 @@ class SteadyOptions:
     floquet: str = "sampled"
     floquet_steps: int = 2048
     subharmonic: int = 1
+    floquet_accuracy: str = "verdict"
 
     def check(self) -> None:
         problems = []
@@ -81,6 +88,8 @@ class SteadyOptions:
                 problems.append(f"{name}: must be an integer between {low} and 400, got {v!r}")
         if self.floquet not in ("sampled", "integrator"):
             problems.append(f"floquet: must be 'sampled' or 'integrator', got {self.floquet!r}")
+        if self.floquet_accuracy not in ("verdict", "full"):
+            problems.append(f"floquet_accuracy: must be 'verdict' or 'full', got {self.floquet_accuracy!r}")
         if not (isinstance(self.floquet_steps, (int, np.integer)) and 64 <= self.floquet_steps <= 10 ** 6):
             problems.append(f"floquet_steps: must be an integer between 64 and 1e6, got {self.floquet_steps!r}")
         if self.samples is not None and not (isinstance(self.samples, (int, np.integer)) and not
@@ -382,8 +391,9 @@ class Problem:
             step = dense // self.basis.samples
             contact = (np.hstack([F[::step] > 0.0, B[::step] > 0.0]) if step * self.basis.samples == dense
                        else None)
-            stab = self._sampled_floquet(g, X, lin, speed, contact)
-            if np.any(F <= 0.0) or np.any(B > 0.0) or g.has_clearances:
+            changes = bool(np.any(F <= 0.0) or np.any(B > 0.0) or g.has_clearances)
+            stab = self._sampled_floquet(g, X, lin, speed, contact, coarse=not changes)
+            if changes:
                 # a contact changes somewhere on the dense series: is a change too shallow for the
                 # verdict? (saltation.grazing: a stretch no deeper than the compression's error)
                 shallow = grazing(gear_margins(g, tau * T, x, (dphi @ X) / T, speed, int(self.basis.k[-1])))
@@ -399,7 +409,7 @@ class Problem:
                            bool(converged), int(iterations), mean, rms, alt, peak, low, loss, back, static, dyn,
                            vib, float(p), g)
 
-    def _sampled_floquet(self, g, X, lin, speed, contact=None) -> Floquet:
+    def _sampled_floquet(self, g, X, lin, speed, contact=None, coarse: bool = False) -> Floquet:
         """The sampled monodromy (floquet.py) from the Jacobians at the balance's samples --
         where the contact state does not change from one sample to the next, from one sample a
         group of up to FLOQUET_GROUP (floquet.groups; fewer where that would leave less than
@@ -427,7 +437,9 @@ class Problem:
         c = 0 with its damper pushing, a bearing's deflection crossing its clearance) and takes
         the two neighbouring Jacobians again at the middle of their stretches; a period without
         a change does not enter it.  (``record`` then sets the verdict's grazing flag.)
-        ``contact``: the contact state at the samples when the caller has it."""
+        ``contact``: the contact state at the samples when the caller has it.  ``coarse``: no
+        contact changes on the dense series -- with SteadyOptions.floquet_accuracy='verdict' the
+        coarse monodromy first (_coarse_floquet)."""
         b = self.basis
         T = g.period(speed)
         if g.has_clearances:
@@ -451,6 +463,11 @@ class Problem:
                     cache.clear()
                 cache[key] = groups(contact, largest)
             idx, spans = cache[key]
+            if (coarse and self.options.floquet_accuracy == "verdict" and not tilting_flanks(g)
+                    and not np.any(contact != contact[0])):
+                stab = self._coarse_floquet(g, X, lin, speed, contact, largest, T, idx)
+                if stab is not None:
+                    return stab
         if lin is not None and lin.Jx is not None:
             Jx, Jv = lin.Jx[idx], lin.Jv[idx]
         else:
@@ -467,6 +484,43 @@ class Problem:
             # force jump where a compression crosses 0 (saltation.py)
             spans, salt = gear_saltations(g, X, b.k, speed, T, contact, idx, spans, Jx, Jv)
         return floquet(Jx, Jv, T, g.zero_modes, spans=spans, saltations=salt)
+
+    def _coarse_floquet(self, g, X, lin, speed, contact, largest, T, today) -> Floquet | None:
+        """The coarse monodromy of a period without a contact change (groups of up to
+        floquet.COARSE_GROUP samples, or fewer to keep COARSE_MESH_SAMPLES a mesh period), its
+        analysis if its largest modulus is below 1 - COARSE_MARGIN (``coarse`` set), else None:
+        then today's groups judge the point (the coarse work spent, ~0.3 ms).  ``today``: the
+        samples today's groups would use -- two of them serve the next speed's Newton matrix, as
+        there, so that Newton's path and every statistic are 'full''s to the bit."""
+        b = self.basis
+        size = max(1, min(COARSE_GROUP, b.samples // (COARSE_MESH_SAMPLES * g.periods)))
+        if (size <= largest or b.samples < COARSE_MIN_SAMPLES * g.periods
+                or getattr(getattr(g, "ref", g), "model", None) is not None):
+            # too few samples a mesh period, or the elastic ring / 3-D / housing model: its coarse
+            # error was measured up to 3e-3 (tests/steady's elastic-ring set-ups, 40 samples)
+            return None
+        key = (contact.shape, size, np.packbits(contact).tobytes())
+        cache = self.__dict__.setdefault("_groups", {})
+        if key not in cache:
+            if len(cache) > 64:
+                cache.clear()
+            cache[key] = groups(contact, size)
+        idx, spans = cache[key]
+        # the next speed's Newton matrix (condensed.speed_shift) takes fresh Jacobians at two
+        # samples: those _sampled_floquet hands on, evaluated with the coarse ones in one call
+        m = today[np.array([0, len(today) // 2])] if g is self.system and len(today) > 1 else today[:0]
+        sel = np.r_[idx, m]
+        if lin is not None and lin.Jx is not None:
+            Jx, Jv = lin.Jx[sel], lin.Jv[sel]
+        else:
+            _, Jx, Jv = g.jacobians(b.tau[sel] * T, b.phi[sel] @ X, (b.dphi[sel] @ X) / T, speed, central=False)
+        k = len(idx)
+        stab = floquet(Jx[:k], Jv[:k], T, g.zero_modes, spans=spans)
+        if not stab.max_modulus < 1.0 - COARSE_MARGIN:
+            return None
+        if len(m):
+            self.hb.fresh_jacobians = (m, Jx[k:], Jv[k:])
+        return dataclasses.replace(stab, coarse=True)
 
     def solve(self, p, z0=None, start: str = "auto", reuse: bool = False) -> tuple[np.ndarray, object, SteadyState]:
         """Newton at speed p from z0 (None: from the linear-contact model's solution, GearSystem.

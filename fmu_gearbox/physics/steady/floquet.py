@@ -39,6 +39,23 @@ from scipy.linalg.lapack import dgeev as _geev
 
 STABILITY_TOL = 1e-3     # |mu| above 1 + this is unstable (the sampled monodromy's own error is far below)
 
+# SteadyOptions.floquet_accuracy = 'verdict': a coarse monodromy first (groups of up to
+# COARSE_GROUP samples, about half today's exponentials and Jacobians), kept where its largest
+# modulus is below 1 - COARSE_MARGIN; else (and wherever a contact changes) today's groups.  The
+# coarse multipliers' measured error against the all-samples monodromy (benchmarks/
+# floquet_variants.py, docs/steady-state.md "Speed", fifth round) is far inside the margin, so
+# the verdict is the full analysis's: such a point is stable either way.
+COARSE_GROUP = 19          # samples a coarse group holds at its middle one (odd), ...
+COARSE_MESH_SAMPLES = 5    # ... or fewer, to keep 5 a mesh period
+COARSE_MARGIN = 1e-2       # the coarse monodromy is kept where its largest modulus is below 1 - this
+COARSE_MIN_SAMPLES = 56    # ... tried with at least this many samples a mesh period (H >= 6 by default), and
+                           # on the planar rigid-ring model only: elsewhere its error was not measured small
+# The stated accuracy of a coarse analysis: its multipliers (the six largest, as complex numbers)
+# within this of the all-samples monodromy's -- measured at most 1.8e-4 in modulus and 2.6e-4 as
+# complex numbers over bench_steady.py's two 200-speed sweeps, floquet_variants.py's 73 speeds
+# and every point of tests/steady where it was tried (groups of 9: 1e-5 / 3e-5 on the same).
+COARSE_ERROR = 3e-4
+
 
 @dataclass(frozen=True)
 class Floquet:
@@ -47,16 +64,21 @@ class Floquet:
     the leading multiplier left the unit circle: 'fold' (real, > 1), 'period-doubling' (real,
     < -1) or 'neimark-sacker' (complex pair).  ``grazing``: the orbit has a contact change
     shallower than the harmonic balance resolves (saltation.grazing): multipliers and verdict
-    are not to be trusted there."""
+    are not to be trusted there.  ``coarse``: the multipliers are the coarse monodromy's
+    (SteadyOptions.floquet_accuracy='verdict' at a point whose largest modulus is below
+    1 - COARSE_MARGIN, no contact changing): within COARSE_ERROR of the all-samples monodromy's,
+    the verdict the fine analysis's; else today's groups' (within ~1e-5)."""
 
     multipliers: np.ndarray
     max_modulus: float
     stable: bool
     kind: str | None
     grazing: bool = False      # a contact change too shallow for the verdict (saltation.grazing)
+    coarse: bool = False       # the coarse monodromy's multipliers (within COARSE_ERROR)
 
     def to_dict(self) -> dict:
         return {"max_modulus": self.max_modulus, "stable": self.stable, "kind": self.kind, "grazing": self.grazing,
+                "coarse": self.coarse,
                 "multipliers_re": self.multipliers.real.tolist(), "multipliers_im": self.multipliers.imag.tolist()}
 
 
@@ -106,11 +128,16 @@ def _workspace(K: int, m: int) -> np.ndarray:
     """A (8 x K x m x m) scratch array kept per thread for the monodromy's matrices and
     expm_batch's powers and polynomial terms.  Fresh temporaries of this size (1 MB for a dozen
     36 x 36 matrices) come from mmap and are paged in anew at every call: ~180 page faults, a
-    third of the exponentials' time in a tight loop; kept, they are touched once."""
-    work = getattr(_WORK, "array", None)
-    if work is None or work.shape != (8, K, m, m):
-        work = np.empty((8, K, m, m))
-        _WORK.array = work
+    third of the exponentials' time in a tight loop; kept, they are touched once.  One a shape (a
+    few): floquet_accuracy='verdict' alternates the coarse and today's group counts."""
+    kept = getattr(_WORK, "arrays", None)
+    if kept is None:
+        kept = _WORK.arrays = {}
+    work = kept.get((K, m))
+    if work is None:
+        if len(kept) >= 4:
+            kept.clear()
+        work = kept[(K, m)] = np.empty((8, K, m, m))
     return work
 
 
