@@ -22,7 +22,7 @@ every verdict (classify) agrees with the reference's.  Variants:
     the monodromy of the oblique projection on them (Galerkin), and with the discarded modes
     eliminated quasi-statically (A_ss - A_sf A_ff^-1 A_fs), every sample,
   - coarse-then-refine (SteadyOptions.floquet_accuracy='verdict', the fifth round): groups of
-    up to floquet.COARSE_GROUP samples first, kept where the largest counted modulus is below
+    up to floquet.COARSE_GROUP samples (balanced, at most COARSE_SPAN of a mesh period) first, kept where the largest counted modulus is below
     1 - floquet.COARSE_MARGIN and no contact changes; else today's groups of 9 -- the coarse
     error at the accepted points, the refined points' as today's, and the distance of the
     accepted points' modulus to 1 against that error (``coarse_then_refine``, also over the two
@@ -49,7 +49,7 @@ from bench_steady import HB_HARMONICS, PRESET, TORQUE_NM, overrides, rpm
 from fmu_gearbox.physics.steady import SteadyOptions, frequency_response
 from fmu_gearbox.physics.steady.api import Problem
 from fmu_gearbox.physics.steady.api import FLOQUET_GROUP, FLOQUET_MESH_SAMPLES
-from fmu_gearbox.physics.steady.floquet import (COARSE_GROUP, COARSE_MARGIN, COARSE_MESH_SAMPLES, classify,
+from fmu_gearbox.physics.steady.floquet import (COARSE_GROUP, COARSE_MARGIN, COARSE_SPAN, classify,
                                                 expm_batch, floquet, groups, monodromy, ordered_product)
 
 GROUPS = (9, 11, 13, 15, 17, 21)
@@ -220,9 +220,9 @@ def coarse_then_refine(data: list[dict], label: str, margin: float = COARSE_MARG
         Jx, Jv, T, state, zm = d["Jx"], d["Jv"], d["T"], d["contact"], d["zero_modes"]
         ref = np.linalg.eigvals(monodromy(Jx, Jv, T))
         largest = max(1, min(FLOQUET_GROUP, d["samples"] // (FLOQUET_MESH_SAMPLES * d["periods"])))
-        size = max(1, min(COARSE_GROUP, d["samples"] // (COARSE_MESH_SAMPLES * d["periods"])))
+        size = max(1, min(COARSE_GROUP, int(COARSE_SPAN * d["samples"] / d["periods"])))
         if size > largest and not np.any(state != state[0]):
-            idx, spans = groups(state, size)
+            idx, spans = groups(state, size, balanced=True)
             mu = np.linalg.eigvals(monodromy(Jx[idx], Jv[idx], T, spans))
             lead = classify(mu, zm).max_modulus
             if lead < 1.0 - margin:

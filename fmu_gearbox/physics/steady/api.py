@@ -25,7 +25,7 @@ import numpy as np
 from ...errors import ParameterError, SimulationError, type_name
 from .balance import HarmonicBalance
 from .blas_threads import single_blas_thread
-from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MESH_SAMPLES, COARSE_MIN_SAMPLES, Floquet, floquet, groups
+from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MIN_SAMPLES, COARSE_SPAN, Floquet, floquet, groups
 from .gear import GearSystem
 from .harmonics import Basis, harmonic_set
 from .resume import arclength_curve
@@ -60,11 +60,13 @@ class SteadyOptions:
     statistics and Floquet multipliers are over k T; a T-periodic orbit's are the k-th powers of
     its own, docs/steady-state.md "Subharmonic orbits").  ``floquet_accuracy`` (with 'sampled'):
     'full' -- every point's monodromy from groups of up to 9 samples (the six largest multipliers
-    within 1e-5 of the all-samples monodromy's); 'verdict' -- first a coarse one from groups of up
-    to 19 (half the exponentials and Jacobians), kept where its largest modulus is below
-    1 - 1e-2 and no contact changes over the period (then ``stability.coarse``: the multipliers
-    within floquet.COARSE_ERROR of the all-samples monodromy's, the verdict the same), else
-    'full' (docs/steady-state.md "Speed")."""
+    within 1e-4 of the all-samples monodromy's); 'verdict' -- first a coarse one from balanced
+    groups of up to 27 samples, at most 0.27 of a mesh period each (a third of the exponentials
+    and Jacobians at H = 12), kept where its largest modulus is below 1 - 1e-2 and no contact
+    changes over the period, on the planar rigid-ring model with at least 56 samples a mesh
+    period (then ``stability.coarse``: the multipliers within floquet.COARSE_ERROR = 5e-4 of the
+    all-samples monodromy's, the verdict the same), else 'full''s analysis; the solution and
+    statistics are 'full''s to the bit either way (docs/steady-state.md "Speed")."""
 
     harmonics: int = DEFAULT_HARMONICS
     sidebands: int = 2
@@ -486,25 +488,25 @@ class Problem:
         return floquet(Jx, Jv, T, g.zero_modes, spans=spans, saltations=salt)
 
     def _coarse_floquet(self, g, X, lin, speed, contact, largest, T, today) -> Floquet | None:
-        """The coarse monodromy of a period without a contact change (groups of up to
-        floquet.COARSE_GROUP samples, or fewer to keep COARSE_MESH_SAMPLES a mesh period), its
+        """The coarse monodromy of a period without a contact change (balanced groups of up to
+        floquet.COARSE_GROUP samples spanning at most COARSE_SPAN of a mesh period), its
         analysis if its largest modulus is below 1 - COARSE_MARGIN (``coarse`` set), else None:
         then today's groups judge the point (the coarse work spent, ~0.3 ms).  ``today``: the
         samples today's groups would use -- two of them serve the next speed's Newton matrix, as
         there, so that Newton's path and every statistic are 'full''s to the bit."""
         b = self.basis
-        size = max(1, min(COARSE_GROUP, b.samples // (COARSE_MESH_SAMPLES * g.periods)))
+        size = max(1, min(COARSE_GROUP, int(COARSE_SPAN * b.samples / g.periods)))
         if (size <= largest or b.samples < COARSE_MIN_SAMPLES * g.periods
                 or getattr(getattr(g, "ref", g), "model", None) is not None):
-            # too few samples a mesh period, or the elastic ring / 3-D / housing model: its coarse
-            # error was measured up to 3e-3 (tests/steady's elastic-ring set-ups, 40 samples)
+            # too few samples a mesh period, or the elastic ring / 3-D / housing model: there a
+            # coarse error up to 3e-3 was measured (tests/steady's elastic ring at 40 samples)
             return None
-        key = (contact.shape, size, np.packbits(contact).tobytes())
+        key = (contact.shape, size, "balanced", np.packbits(contact).tobytes())
         cache = self.__dict__.setdefault("_groups", {})
         if key not in cache:
             if len(cache) > 64:
                 cache.clear()
-            cache[key] = groups(contact, size)
+            cache[key] = groups(contact, size, balanced=True)
         idx, spans = cache[key]
         # the next speed's Newton matrix (condensed.speed_shift) takes fresh Jacobians at two
         # samples: those _sampled_floquet hands on, evaluated with the coarse ones in one call

@@ -39,22 +39,23 @@ from scipy.linalg.lapack import dgeev as _geev
 
 STABILITY_TOL = 1e-3     # |mu| above 1 + this is unstable (the sampled monodromy's own error is far below)
 
-# SteadyOptions.floquet_accuracy = 'verdict': a coarse monodromy first (groups of up to
-# COARSE_GROUP samples, about half today's exponentials and Jacobians), kept where its largest
-# modulus is below 1 - COARSE_MARGIN; else (and wherever a contact changes) today's groups.  The
-# coarse multipliers' measured error against the all-samples monodromy (benchmarks/
-# floquet_variants.py, docs/steady-state.md "Speed", fifth round) is far inside the margin, so
-# the verdict is the full analysis's: such a point is stable either way.
-COARSE_GROUP = 19          # samples a coarse group holds at its middle one (odd), ...
-COARSE_MESH_SAMPLES = 5    # ... or fewer, to keep 5 a mesh period
+# SteadyOptions.floquet_accuracy = 'verdict': a coarse monodromy first (api.Problem._coarse_floquet:
+# balanced groups of up to COARSE_GROUP samples, 4 exponentials and Jacobians at H = 12 instead of
+# today's 12), kept where its largest modulus is below 1 - COARSE_MARGIN; else (and wherever a
+# contact changes) today's groups.  The coarse error is far inside the margin wherever it was
+# measured (benchmarks/floquet_variants.py; docs/steady-state.md "Speed", the fifth round), so
+# such a point is stable by either analysis: the verdict is the full analysis's.
+COARSE_GROUP = 27          # samples a coarse group holds at its middle one (odd, groups balanced), ...
+COARSE_SPAN = 0.27         # ... or fewer, to span at most this share of a mesh period
 COARSE_MARGIN = 1e-2       # the coarse monodromy is kept where its largest modulus is below 1 - this
 COARSE_MIN_SAMPLES = 56    # ... tried with at least this many samples a mesh period (H >= 6 by default), and
                            # on the planar rigid-ring model only: elsewhere its error was not measured small
 # The stated accuracy of a coarse analysis: its multipliers (the six largest, as complex numbers)
-# within this of the all-samples monodromy's -- measured at most 1.8e-4 in modulus and 2.6e-4 as
-# complex numbers over bench_steady.py's two 200-speed sweeps, floquet_variants.py's 73 speeds
-# and every point of tests/steady where it was tried (groups of 9: 1e-5 / 3e-5 on the same).
-COARSE_ERROR = 3e-4
+# within this of the all-samples monodromy's -- measured at most 1.2e-4 in modulus (the largest
+# counted modulus too) and 3.1e-4 as complex numbers over bench_steady.py's two 200-speed sweeps,
+# floquet_variants.py's 73 speeds and the 624 points of tests/steady where it was tried (today's
+# groups of 9: 6.6e-5 / 3e-5 on the same) -- 80 times inside the margin.
+COARSE_ERROR = 5e-4
 
 
 @dataclass(frozen=True)
@@ -245,7 +246,7 @@ def expm_batch(A: np.ndarray, first_order: bool = False, work: np.ndarray | None
     return E
 
 
-def groups(state: np.ndarray, largest: int) -> tuple[np.ndarray, np.ndarray]:
+def groups(state: np.ndarray, largest: int, balanced: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Which samples the monodromy needs: (indices, spans), the product in that order.
 
     ``state`` (N x m, bool): the contact state of each nonsmooth element at each of the N equally
@@ -256,7 +257,12 @@ def groups(state: np.ndarray, largest: int) -> tuple[np.ndarray, np.ndarray]:
     state go in groups of ``largest`` (odd: the middle is a sample) or fewer, each standing for
     its group; the first and last sample of a run -- beside a contact opening or closing, where
     the Jacobian jumps -- stand for themselves.  A period without a change is one cyclic run.
-    The product starts where a run does (a cyclic shift: the same multipliers)."""
+    The product starts where a run does (a cyclic shift: the same multipliers).
+
+    ``balanced``: a run's interior in the fewest odd groups of at most ``largest`` whose sizes
+    differ by at most 2 (104 samples in groups of up to 27: 25, 27, 25, 27), not ``largest``
+    after ``largest`` and a remainder (27, 27, 27, 23): the coarse analysis's groups, where the
+    longest span sets the error and a short remainder group is an exponential for nothing."""
     N = state.shape[0]
     largest = max(1, int(largest) - (1 - int(largest) % 2))      # odd
     change = np.nonzero(np.any(state != np.roll(state, 1, axis=0), axis=1))[0]   # a run starts here
@@ -270,6 +276,17 @@ def groups(state: np.ndarray, largest: int) -> tuple[np.ndarray, np.ndarray]:
 
     def put(first, count):           # samples first .. first + count - 1 (cyclic) in odd groups
         k = first
+        if balanced and count > 0:
+            c = -(-count // largest)
+            c += (c - count) % 2                 # c odd sizes sum to count: c and count of one parity
+            o = count // c - (1 - (count // c) % 2)          # the largest odd size <= count / c
+            more = (count - c * o) // 2                      # groups of o + 2
+            for i in range(c):
+                g = o + 2 if (i * more) // c != ((i + 1) * more) // c else o
+                idx.append((k + g // 2) % N)
+                spans.append(g)
+                k += g
+            return
         while count > 0:
             g = min(largest, count)
             if g % 2 == 0:
