@@ -39,6 +39,24 @@ from scipy.linalg.lapack import dgeev as _geev
 
 STABILITY_TOL = 1e-3     # |mu| above 1 + this is unstable (the sampled monodromy's own error is far below)
 
+# SteadyOptions.floquet_accuracy = 'verdict': a coarse monodromy first (api.Problem._coarse_floquet:
+# balanced groups of up to COARSE_GROUP samples, 4 exponentials and Jacobians at H = 12 instead of
+# today's 12), kept where its largest modulus is below 1 - COARSE_MARGIN; else (and wherever a
+# contact changes) today's groups.  The coarse error is far inside the margin wherever it was
+# measured (benchmarks/floquet_variants.py; docs/steady-state.md "Speed", the fifth round), so
+# such a point is stable by either analysis: the verdict is the full analysis's.
+COARSE_GROUP = 27          # samples a coarse group holds at its middle one (odd, groups balanced), ...
+COARSE_SPAN = 0.27         # ... or fewer, to span at most this share of a mesh period
+COARSE_MARGIN = 1e-2       # the coarse monodromy is kept where its largest modulus is below 1 - this
+COARSE_MIN_SAMPLES = 56    # ... tried with at least this many samples a mesh period (H >= 6 by default), and
+                           # on the planar rigid-ring model only: elsewhere its error was not measured small
+# The stated accuracy of a coarse analysis: its multipliers (the six largest, as complex numbers)
+# within this of the all-samples monodromy's -- measured at most 1.2e-4 in modulus (the largest
+# counted modulus too) and 3.1e-4 as complex numbers over bench_steady.py's two 200-speed sweeps,
+# floquet_variants.py's 73 speeds and the 624 points of tests/steady where it was tried (today's
+# groups of 9: 6.6e-5 / 3e-5 on the same) -- 80 times inside the margin.
+COARSE_ERROR = 5e-4
+
 
 @dataclass(frozen=True)
 class Floquet:
@@ -47,16 +65,21 @@ class Floquet:
     the leading multiplier left the unit circle: 'fold' (real, > 1), 'period-doubling' (real,
     < -1) or 'neimark-sacker' (complex pair).  ``grazing``: the orbit has a contact change
     shallower than the harmonic balance resolves (saltation.grazing): multipliers and verdict
-    are not to be trusted there."""
+    are not to be trusted there.  ``coarse``: the multipliers are the coarse monodromy's
+    (SteadyOptions.floquet_accuracy='verdict' at a point whose largest modulus is below
+    1 - COARSE_MARGIN, no contact changing): within COARSE_ERROR of the all-samples monodromy's,
+    the verdict the fine analysis's; else today's groups' (within ~1e-5)."""
 
     multipliers: np.ndarray
     max_modulus: float
     stable: bool
     kind: str | None
     grazing: bool = False      # a contact change too shallow for the verdict (saltation.grazing)
+    coarse: bool = False       # the coarse monodromy's multipliers (within COARSE_ERROR)
 
     def to_dict(self) -> dict:
         return {"max_modulus": self.max_modulus, "stable": self.stable, "kind": self.kind, "grazing": self.grazing,
+                "coarse": self.coarse,
                 "multipliers_re": self.multipliers.real.tolist(), "multipliers_im": self.multipliers.imag.tolist()}
 
 
@@ -106,11 +129,16 @@ def _workspace(K: int, m: int) -> np.ndarray:
     """A (8 x K x m x m) scratch array kept per thread for the monodromy's matrices and
     expm_batch's powers and polynomial terms.  Fresh temporaries of this size (1 MB for a dozen
     36 x 36 matrices) come from mmap and are paged in anew at every call: ~180 page faults, a
-    third of the exponentials' time in a tight loop; kept, they are touched once."""
-    work = getattr(_WORK, "array", None)
-    if work is None or work.shape != (8, K, m, m):
-        work = np.empty((8, K, m, m))
-        _WORK.array = work
+    third of the exponentials' time in a tight loop; kept, they are touched once.  One a shape (a
+    few): floquet_accuracy='verdict' alternates the coarse and today's group counts."""
+    kept = getattr(_WORK, "arrays", None)
+    if kept is None:
+        kept = _WORK.arrays = {}
+    work = kept.get((K, m))
+    if work is None:
+        if len(kept) >= 4:
+            kept.clear()
+        work = kept[(K, m)] = np.empty((8, K, m, m))
     return work
 
 
@@ -218,7 +246,7 @@ def expm_batch(A: np.ndarray, first_order: bool = False, work: np.ndarray | None
     return E
 
 
-def groups(state: np.ndarray, largest: int) -> tuple[np.ndarray, np.ndarray]:
+def groups(state: np.ndarray, largest: int, balanced: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Which samples the monodromy needs: (indices, spans), the product in that order.
 
     ``state`` (N x m, bool): the contact state of each nonsmooth element at each of the N equally
@@ -229,7 +257,12 @@ def groups(state: np.ndarray, largest: int) -> tuple[np.ndarray, np.ndarray]:
     state go in groups of ``largest`` (odd: the middle is a sample) or fewer, each standing for
     its group; the first and last sample of a run -- beside a contact opening or closing, where
     the Jacobian jumps -- stand for themselves.  A period without a change is one cyclic run.
-    The product starts where a run does (a cyclic shift: the same multipliers)."""
+    The product starts where a run does (a cyclic shift: the same multipliers).
+
+    ``balanced``: a run's interior in the fewest odd groups of at most ``largest`` whose sizes
+    differ by at most 2 (104 samples in groups of up to 27: 25, 27, 25, 27), not ``largest``
+    after ``largest`` and a remainder (27, 27, 27, 23): the coarse analysis's groups, where the
+    longest span sets the error and a short remainder group is an exponential for nothing."""
     N = state.shape[0]
     largest = max(1, int(largest) - (1 - int(largest) % 2))      # odd
     change = np.nonzero(np.any(state != np.roll(state, 1, axis=0), axis=1))[0]   # a run starts here
@@ -243,6 +276,17 @@ def groups(state: np.ndarray, largest: int) -> tuple[np.ndarray, np.ndarray]:
 
     def put(first, count):           # samples first .. first + count - 1 (cyclic) in odd groups
         k = first
+        if balanced and count > 0:
+            c = -(-count // largest)
+            c += (c - count) % 2                 # c odd sizes sum to count: c and count of one parity
+            o = count // c - (1 - (count // c) % 2)          # the largest odd size <= count / c
+            more = (count - c * o) // 2                      # groups of o + 2
+            for i in range(c):
+                g = o + 2 if (i * more) // c != ((i + 1) * more) // c else o
+                idx.append((k + g // 2) % N)
+                spans.append(g)
+                k += g
+            return
         while count > 0:
             g = min(largest, count)
             if g % 2 == 0:
