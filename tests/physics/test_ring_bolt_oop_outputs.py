@@ -158,14 +158,14 @@ def test_the_summary_neither_depends_on_the_cut_into_calls_nor_on_recording():
     Verlet too (each call resumes the previous call's step sequence: gm_kernel.c tail_mark).  The block is
     the largest |value| of the rows at t >= the window's start and the end, exactly (the same C function
     at the same q, v)."""
-    for integrator in ("rk4", "verlet"):
+    for integrator in ("verlet", "rk4"):
         runs = {(calls, record): _cut_run(calls, record, integrator) for calls in (1, 7) for record in (True, False)}
         one = runs[1, True]
         for sim in runs.values():
             assert np.array_equal(sim.state, one.state), integrator
             assert np.array_equal(sim.model.summary(), one.model.summary()), integrator
         assert np.array_equal(runs[7, True].rows(), one.rows()), integrator
-    doc = one.summary()     # (Verlet's run, the last one)["ring_bolts_out_of_plane"]
+    doc = one.summary()["ring_bolts_out_of_plane"]     # (RK4's run, the last one)
     rows = one.rows()
     kept = rows[rows[:, 0] >= 112 * _exact_step(one)]
     assert len(kept) == 112 and doc["samples"] == 113

@@ -117,7 +117,7 @@ def _roller_law_problems(p, stage) -> list[str]:
                 f"roller_contact_stiffness, uncrowned)" for key in LINE_CONTACT_KEYS if key in given]
     if body.roller_slices < 1:
         return [f"{where} roller_law = 'line_contact': needs roller_slices >= 1 (the laminae carry the law)"]
-    if "roller_crown_drop_um" in given and given.get("roller_crown", "none") == "none":
+    if float(given.get("roller_crown_drop_um", 0.0) or 0.0) != 0.0 and given.get("roller_crown", "none") == "none":
         return [f"{where} roller_crown_drop_um = {given['roller_crown_drop_um']!r}: the size of a crown, but "
                 f"roller_crown is 'none' (set roller_crown = 'circular' or 'logarithmic')"]
     if body.share_a not in (0.0, 0.5, 1.0):
