@@ -12,10 +12,13 @@ The seated supports move from ground to their seats as the two models this joins
   motion at the bolt, cos φ s_x + sin φ s_y and -sin φ s_x + cos φ s_y + R s_θ
   (physics/ring_housing.py), on per-bolt seats each bolt's own housing point's.
 
-The ring's seat carries x, y, θ: the bolts' axial and tilting springs (and, held as a whole, the
-ring's axial and tilting supports) stay on ground, as in the time-domain kernel (csrc/model gm_kernel.c
-evaluate_3d_housing_ring, which refuses a ring seat of six directions; so does this model).  The
-other members' seats may have six directions (housing3d.py).  At rest only.
+A ring seat with z or tilts (``seats_out_of_plane["ring"]``) carries the ring's out-of-plane supports
+as the time-domain kernel does (csrc/model gm_kernel.c evaluate_3d_housing_ring; docs/elastic-ring.md
+"The ring's seat in z and tilts"): held as a whole, its axial and tilting springs act relative to the
+seat (housing3d.py's rigid bore); on bolts, each bolt's axial spring on w_ring(φ_b) - (z_s - R τ_s) and
+its tilting spring on the twist less τ_s = t_s · e_t.  Without them those springs stay on ground.
+Per-bolt seats carry x, y only (a ring seat in z or tilts with them is refused).  The other members'
+seats may have six directions (housing3d.py).  At rest only.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from .elastic_ring import elastic_ring_data, free_ring_modes
-from .elastic_ring3d import ElasticRingModel3D, _frame, assemble_elastic_ring3d, elastic_operators
+from .elastic_ring3d import Z_HAT, ElasticRingModel3D, _frame, assemble_elastic_ring3d, elastic_operators
 from .gearset import require_gearset
 from .housing3d import _seat_operators, _seat_row
 from .modal import eigen_frequencies, group_degenerate, normalised_shapes
@@ -79,9 +82,10 @@ def build_ring_housing_model3d(gs, housing: SuperElement, nodal_diameters: int |
     gs = require_gearset(gs, "gs")
     data = elastic_ring_data(gs, nodal_diameters)
     check_seats(gs, housing, data.supports)
-    if "ring" in housing.seats and any(i != -1 for i in housing.seat6("ring")[3:]):
-        raise ParameterError(f"{housing.source}: seat_dofs of ring: the elastic ring's seat moves in x, y, θ only "
-                             f"(its axial and tilting supports stay on ground); leave its z, tilt_x, tilt_y at -1")
+    ring_oop_seat = "ring" in housing.seats and any(i != -1 for i in housing.seat6("ring")[3:])
+    if ring_oop_seat and housing.ring_bolts is not None:
+        raise ParameterError(f"{housing.source}: seat_dofs of ring: on per-bolt seats the elastic ring's seat moves "
+                             f"in x, y, θ only (each bolt's seat has x, y); leave its z, tilt_x, tilt_y at -1")
     lumped = build_model3d(gs, isotropic_supports=isotropic_supports)
     oop = out_of_plane_ring_data(gs, data)
     ip_modes = free_ring_modes(data.section, data.nodal_diameters)
@@ -115,12 +119,13 @@ def build_ring_housing_model3d(gs, housing: SuperElement, nodal_diameters: int |
         K[j, i] -= k * r
         K[j, j] += k * r * r
     if bolted and (housing.ring_bolts is not None or "ring" in housing.seats):
+        # the ring's seat rows: x, y, θ (its z and tilts, if any, below)
         seat_rows = (_bolt_seat_rows(housing.ring_bolts, data.support_angles_rad) if housing.ring_bolts is not None
                      else _whole_seat_rows(nh, housing.seats["ring"], data))
         R = data.section.radius_m
         for b, phi in enumerate(data.support_angles_rad):
             e_r, e_t = _frame(phi)
-            d_el, _ = elastic_operators(ip_modes, op_modes, R, phi, R, 0.0)
+            d_el, rot_el = elastic_operators(ip_modes, op_modes, R, phi, R, 0.0)
             d_rigid = kin.displacement(ring_body, R * e_r)
             for axis, (k, direction) in enumerate(((data.support_radial_N_per_m, e_r),
                                                    (data.support_tangential_N_per_m, e_t))):
@@ -128,6 +133,24 @@ def build_ring_housing_model3d(gs, housing: SuperElement, nodal_diameters: int |
                 moved = row.copy()
                 moved[n0:] -= seat_rows[b, axis]
                 K += k * (np.outer(moved, moved) - np.outer(row, row))
+            if ring_oop_seat:
+                # the axial spring on w_ring(φ_b) - (z_s + (t_s × R e_r)·z) = w_ring - (z_s - R τ_s), the
+                # tilting spring on the twist less τ_s = t_s · e_t (docs/elastic-ring.md "The ring's seat
+                # in z and tilts")
+                T, Rs = _seat_operators(housing, "ring")
+                p = R * e_r
+                seat_axial = T[2] + p[1] * Rs[0] - p[0] * Rs[1]
+                seat_twist = e_t @ Rs
+                oop = rm.out_of_plane
+                twist_rigid, twist_el = e_t @ kin.rotation_of(ring_body), e_t @ rot_el
+                for k, rigid, el, seat_row in ((oop.support_axial_N_per_m, Z_HAT @ d_rigid, Z_HAT @ d_el, seat_axial),
+                                               (oop.support_tilting_Nm_per_rad, twist_rigid, twist_el, seat_twist)):
+                    if not k:
+                        continue
+                    row = np.concatenate([rigid, el, np.zeros(nh)])
+                    moved = row.copy()
+                    moved[n0:] -= seat_row
+                    K += k * (np.outer(moved, moved) - np.outer(row, row))
     return RingHousingModel3D(rm, housing, M, 0.5 * (K + K.T))
 
 

@@ -242,6 +242,86 @@ static inline void gmh_ring_bolts(const gmr_arrays_t *xr, const double *qe, cons
     if (damped) *pd += p;
 }
 
+/* The elastic ring's bolts on a ring seat of six directions under the 3-D model (docs/elastic-ring.md
+ * "The ring's seat in z and tilts").  Bolt b's axial spring deflects by
+ *     w_b = (z - R tau_b + e_b) - (z_s - R tau_sb),   tau_sb = -sin phi_b t_x + cos phi_b t_y,
+ * its tilting spring by phi_b = (tau_b + eps_b) - tau_sb (z_s, t_x, t_y: the seat's z and tilts, housing
+ * axes, s3; the bolts stand in the housing, so the seat's tilts need no turning here).  The energy's
+ * rigid part, k (g - g_s)^2 / 2, is the ring's rigid-equivalent support against the seat
+ * (gmh_support_at_seat on housing.support_3d's ring block), gm_ring_oop.h gmo_bolts has the cross
+ * terms k (g e + e^2 / 2) against ground; here the rest, -k_ax g_s e - k_tilt tau_s eps, g_s =
+ * z_s - R tau_s: its forces on the out-of-plane modes (fo, no of them; none without: no = 0), its energy
+ * into pe and the seat's load from the cross terms (k_ax e, and on tau_s -R k_ax e + k_tilt eps: into
+ * F3, z, tilt_x, tilt_y).  The dampers (c_ax, c_tilt): gmo_bolt_dampers applied the whole force on the
+ * ring's own rates against ground, F_a = c_ax u, M_t = c_tilt psi; here its seat's share, -c_ax u_s,
+ * -c_tilt tau_s' on the modes and the ring's z and tilts (f3r, carrier frame, with the turning frame's
+ * w_c rho (M_t - R F_a) share into pext as gmo_bolt_dampers), the whole damper's reaction on the seat,
+ * and the dissipation's change c (u_s^2 - 2 u u_s) into pd, so pd is c (u - u_s)^2 in all. */
+static inline void gmh_ring_bolts_seat3(const gmr_arrays_t *xr, const double *q3r, const double *v3r,
+                                        const double *qo, const double *vo, int no, const double *s3,
+                                        const double *sv3, double cs, double sn, double w_c, double *fo,
+                                        double *f3r, double *F3, double *pe, double *pd, double *pext) {
+    const double R = xr->R;
+    const int springs = no > 0 && (xr->k_ax != 0.0 || xr->k_tilt != 0.0);
+    const int damped = xr->c_ax != 0.0 || xr->c_tilt != 0.0;
+    double th0 = cs * q3r[1] - sn * q3r[2], th1 = sn * q3r[1] + cs * q3r[2];
+    double rx = v3r[1] - w_c * q3r[2], ry = v3r[2] + w_c * q3r[1];
+    double thv0 = cs * rx - sn * ry, thv1 = sn * rx + cs * ry;
+    double e_pot = 0.0, p = 0.0, turn = 0.0, fz = 0.0, fhx = 0.0, fhy = 0.0, sz = 0.0, stx = 0.0, sty = 0.0;
+    for (int b = 0; b < xr->ns; b++) {
+        double cb = xr->sup_cos[b], sb = xr->sup_sin[b];
+        const double *ow = no ? xr->sup_ow + (size_t)b * no : NULL, *oph = no ? xr->sup_ophi + (size_t)b * no : NULL;
+        double fs_z = 0.0, fs_tau = 0.0;   /* the seat's load: on z_s and on tau_sb */
+        if (springs) {
+            double ts = -sb * s3[1] + cb * s3[2], gs = s3[0] - R * ts, e = 0.0, eps = 0.0;
+            for (int j = 0; j < no; j++) {
+                e += ow[j] * qo[j];
+                eps += oph[j] * qo[j];
+            }
+            double Ka = xr->k_ax * gs, Kt = xr->k_tilt * ts;
+            for (int j = 0; j < no; j++) fo[j] += Ka * ow[j] + Kt * oph[j];
+            e_pot -= Ka * e + Kt * eps;
+            fs_z += xr->k_ax * e;
+            fs_tau += -R * xr->k_ax * e + xr->k_tilt * eps;
+        }
+        if (damped) {
+            double ev = 0.0, epsv = 0.0;
+            for (int j = 0; j < no; j++) {
+                ev += ow[j] * vo[j];
+                epsv += oph[j] * vo[j];
+            }
+            double tauv = -sb * thv0 + cb * thv1, rho = cb * th0 + sb * th1;
+            double u = v3r[0] - R * tauv + ev, psi = tauv + epsv;
+            double tsv = -sb * sv3[1] + cb * sv3[2], us = sv3[0] - R * tsv;
+            double dFa = -xr->c_ax * us, dMt = -xr->c_tilt * tsv;
+            for (int j = 0; j < no; j++) fo[j] -= dFa * ow[j] + dMt * oph[j];
+            double d_tau = -R * dFa + dMt;
+            fz -= dFa;
+            fhx += d_tau * sb;
+            fhy -= d_tau * cb;
+            turn += rho * d_tau;
+            p += xr->c_ax * (us * us - 2.0 * u * us) + xr->c_tilt * (tsv * tsv - 2.0 * psi * tsv);
+            double Fa = xr->c_ax * (u - us), Mt = xr->c_tilt * (psi - tsv);
+            fs_z += Fa;
+            fs_tau += -R * Fa + Mt;
+        }
+        sz += fs_z;
+        stx -= sb * fs_tau;
+        sty += cb * fs_tau;
+    }
+    F3[0] += sz;
+    F3[1] += stx;
+    F3[2] += sty;
+    *pe += e_pot;
+    if (damped) {
+        f3r[0] += fz;
+        f3r[1] += cs * fhx + sn * fhy;
+        f3r[2] += -sn * fhx + cs * fhy;
+        *pd += p;
+        *pext += w_c * turn;
+    }
+}
+
 /* Bolt b's housing end (h_r, h_t) [m] at its angle on per-bolt seats: its rows (gmh_bolts, S bolts)
  * times the housing's coordinates eta. */
 static inline void gmh_bolt_end(const gmh_arrays_t *xh, int ns, const double *eta, int b, double *hr,

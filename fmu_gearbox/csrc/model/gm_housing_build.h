@@ -103,11 +103,12 @@ static int gmh_build(const gm_gearset *gs, gmh_arrays_t *xh, int nqp, char *err,
             if (md[2 + i] != 0.0 && i % 3 < 2) xh->seated[i / 3] |= GMH_SEATED_XY;
         }
     }
-    /* the elastic ring's seat carries x, y, theta (its axial and tilting supports, and its out-of-plane
-     * modes' bolts, are on rigid ground: gm_kernel.c evaluate_3d_housing_ring) */
-    if (gs->xr.on && (xh->seated[GM_RING] & GMH_SEATED_3D)) {
-        gm_put(err, errlen, "gear-set data: housing.modes_3d: the elastic ring's seat moves in x, y, theta only (its "
-               "z and tilt rows must be 0)");
+    /* the elastic ring's one seat may move in z and tilt (its axial and tilting supports and its bolts'
+     * out-of-plane springs against it: gm_kernel.c evaluate_3d_housing_ring); per-bolt seats carry each
+     * bolt's x, y only, so a ring seat of six directions with them is refused */
+    if (gs->xr.on && (xh->seated[GM_RING] & GMH_SEATED_3D) && (xh->seated[GM_RING] & GMH_SEATED_BOLTS)) {
+        gm_put(err, errlen, "gear-set data: housing.modes_3d: on per-bolt seats (housing.ring_bolts) the elastic "
+               "ring's seat moves in x, y, theta only (its z and tilt rows must be 0)");
         return 1;
     }
     if (xh->seated[GM_CARRIER] && gs->carrier_bearing_to_ring) {

@@ -1048,6 +1048,14 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         if (x3 && xr->ns && gmo_damped(xr))   /* ... and their dampers, whole (in-plane modes only too) */
             gmo_bolt_dampers(xr, q + x3->nqp + 3 * GM_RING, v + x3->nqp + 3 * GM_RING, v + xr->nqp + xr->nip, cs, sn,
                              w_c, fe + xr->nip, f3 + x3->nqp + 3 * GM_RING, &pd, &p3ext, &ring_fz_damp);
+        /* a ring seat of six directions (three_d 4 only): the bolts' axial and tilting springs' cross
+         * terms with the modes and their dampers against the seat's z and tilts (gm_housing.h
+         * gmh_ring_bolts_seat3; the rigid part is gmh_support_at_seat's above) */
+        if (three_d == 4 && six && xr->ns && (xh->seated[GM_RING] & GMH_SEATED_3D))
+            gmh_ring_bolts_seat3(xr, q + x3->nqp + 3 * GM_RING, v + x3->nqp + 3 * GM_RING, q + xr->nqp + xr->nip,
+                                 v + xr->nqp + xr->nip, xr->sup_ow ? xr->ne - xr->nip : 0, hs3 + 3 * GM_RING,
+                                 hsv3 + 3 * GM_RING, cs, sn, w_c, fe + xr->nip, f3 + x3->nqp + 3 * GM_RING,
+                                 hF3 + 3 * GM_RING, &pe, &pd, &p3ext);
     }
 
     /* Planets, part 1: internal forces; a[] holds them until the carrier acceleration is known
@@ -1703,10 +1711,12 @@ static void evaluate_3d_housing(const gm_arrays_t *d, const double *q, const dou
  * there, against the seat's x, y, theta), and, as housing_body does for the planar ring, a held ring's
  * speed input left unshifted on a turning seat (its torsional damper's seat-rate share added here),
  * then the bolts' cross terms with the seat: on the ring's one seat (gmh_ring_bolts, its load onto the
- * modes through the ring's seat rows) or on per-bolt seats (gmh_ring_bolt_seats).  The seats carry x,
- * y, theta only (gm_housing_build.h refuses a ring seat of six directions with the elastic ring): the
- * ring's axial and tilting supports, and its out-of-plane modes' bolts, stay on rigid ground.  An
- * instance of its own: every other combination runs the code it ran. */
+ * modes through the ring's seat rows) or on per-bolt seats (gmh_ring_bolt_seats).  A ring seat of six
+ * directions (housing.modes_3d's ring rows; the ring's one seat, not per-bolt seats: gm_housing_build.h)
+ * carries the ring's axial and tilting supports too (evaluate_body: gmh_support_at_seat on the ring's
+ * rigid(-equivalent) block, gmh_ring_bolts_seat3 for the bolts' cross terms with the out-of-plane modes
+ * and their dampers); without it they stay on rigid ground.  An instance of its own: every other
+ * combination runs the code it ran. */
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif

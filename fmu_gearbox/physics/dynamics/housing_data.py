@@ -14,7 +14,9 @@ Seats of six directions (``seat_dofs`` (k, 6), docs/housing.md "Seats of six dir
 3-D model add ``housing.modes_3d`` (per mode the seat rows z, tilt_x, tilt_y of the carrier, the ring,
 the sun, in ``housing.modes``' order) and ``housing.support_3d`` (per member its housing supports'
 block of the 3-D remainder over z, theta_1, theta_2: K then C, 3 x 3 each; :func:`seat_supports_3d`),
-which the kernel applies relative to the seat.  A mode that moves only a seat's z or tilts is kept
+which the kernel applies relative to the seat (the elastic ring's on bolts: the bolts' rigid-ring
+equivalent, whose cross terms with the out-of-plane modes gm_housing.h gmh_ring_bolts_seat3 adds).
+A mode that moves only a seat's z or tilts is kept
 (the planar run then carries it uncoupled, exactly: its text has no ``housing.modes_3d``).
 
 Per-bolt seats (``SuperElement.ring_bolts``: each of an elastic ring's S bolts on a housing point of
@@ -217,18 +219,19 @@ def refuse(gs: GearSet, housing, three_d: bool, elastic_ring: bool = False) -> N
     elastic ring runs on it (``elastic_ring``, docs/elastic-ring.md "On a flexible housing": its
     modes before the housing's, its support -- held as a whole or bolts -- against the ring's seat),
     and so does the 3-D model (``three_d``: docs/housing.md "Under the 3-D model"), and the two
-    together (the ring's seat then in x, y, θ only: its axial and tilting supports and its
-    out-of-plane modes' bolts stay on rigid ground); a seated member under the 3-D model needs its
-    radial bearing either at its stations (``[three_d.<member>] station_clearance_um``) or its
-    stations' stiffness centred on its mass centre (see _lumped_station_coupling)."""
+    together (a ring seat with z or tilts carries the ring's axial and tilting supports and its
+    bolts' out-of-plane springs; on per-bolt seats it moves in x, y, θ only); a seated member under
+    the 3-D model needs its radial bearing either at its stations (``[three_d.<member>]
+    station_clearance_um``) or its stations' stiffness centred on its mass centre (see
+    _lumped_station_coupling)."""
     p = gs.params
     problems = []
-    if three_d and elastic_ring and getattr(housing, "six_directions", False):
+    if three_d and elastic_ring and getattr(housing, "six_directions", False) and getattr(housing, "n_ring_bolts", 0):
         iz, itx, ity = housing.seats_out_of_plane.get("ring", (-1, -1, -1))
         if iz != -1 or itx != -1 or ity != -1:
-            problems.append(f"{housing.source}: seat_dofs of ring: the elastic ring's seat moves in x, y, θ only "
-                            f"under the 3-D model (its axial and tilting supports and its out-of-plane modes' bolts "
-                            f"are on rigid ground); leave the ring's z, tilt_x, tilt_y at -1")
+            problems.append(f"{housing.source}: seat_dofs of ring: on per-bolt seats (seat_names ring_bolt_0 ..) the "
+                            f"elastic ring's seat moves in x, y, θ only (each bolt's seat has x, y); leave the ring's "
+                            f"z, tilt_x, tilt_y at -1")
     if "carrier" in housing.seats and p.members["carrier"].settings["bearing_to"] == "ring":
         problems.append(f"{housing.source}: seat 'carrier': {gs.name}'s carrier bearing goes to the ring ([carrier] "
                         f"bearing_to = \"ring\"), not to the housing; leave the carrier out of seat_names")
@@ -344,7 +347,17 @@ def seat_supports_3d(gs: GearSet) -> list[float]:
     kin = m3._Kinematics(gs, stage, tuple(build_model(gs).planet_angles_rad))
     blocks = {m: (np.zeros((3, 3)), np.zeros((3, 3))) for m in SEAT_ORDER}
     members = {m3.body_of(m): m for m in SEAT_ORDER}
-    for s in m3.support_springs(gs, stage, kin, isotropic_supports=True):
+    springs = m3.support_springs(gs, stage, kin, isotropic_supports=True)
+    bolt_c_trans = 0.0
+    if _ring_on_bolts(gs):
+        # the elastic ring on bolts: the kernel's ring supports are the bolts' rigid-ring equivalent
+        # (three_d.py three_d_lines with ring_bolts), so is the block its seat carries
+        from ..elastic_ring import elastic_ring_data
+        from .elastic_ring_data import bolt_support_springs_3d
+
+        springs = bolt_support_springs_3d(gs, springs, kin)
+        bolt_c_trans = elastic_ring_data(gs).rigid_equivalent_dampers()[0]
+    for s in springs:
         member = members.get(s.body)
         if member is None or s.other is not None:
             continue
@@ -356,6 +369,8 @@ def seat_supports_3d(gs: GearSet) -> list[float]:
         if s.kind.startswith("radial"):
             k_total = s.k / s.share if s.share > 0.0 else 0.0
             c = s.share * 2.0 * zeta * math.sqrt(k_total * d.mass_kg) if k_total > 0.0 else 0.0
+            if bolt_c_trans and member == "ring":
+                c += s.share * bolt_c_trans
         elif s.kind.startswith("tilt"):
             c = 2.0 * zeta * math.sqrt(s.k * body.diametral_inertia_kgm2) if s.k > 0.0 else 0.0
         else:
@@ -375,6 +390,17 @@ def seat_supports_3d(gs: GearSet) -> list[float]:
                                      f"about its axis (a seat of six directions needs it so)")
             out += list(B.ravel())
     return out
+
+
+def _ring_on_bolts(gs: GearSet) -> bool:
+    """The elastic ring on S >= 3 bolts (cdata.py gives three_d_lines ring_bolts then)."""
+    from . import elastic_ring_data as erd
+
+    if not erd.is_elastic(gs):
+        return False
+    from ..elastic_ring import elastic_ring_data
+
+    return elastic_ring_data(gs).supports > 0
 
 
 def housing_lines(modes: HousingTimeModes, damping_ratio: float = DEFAULT_DAMPING_RATIO,
