@@ -343,3 +343,57 @@ def test_the_command_line_runs_a_ring_seat_in_z_and_tilt(capsys, tmp_path):
     s = json.loads(out)
     s = s.get("summary", s)
     assert abs(s["power_balance_error"]) < 1e-4
+
+
+def test_the_free_vibration_with_out_of_plane_modes_is_the_modal_models():
+    """6 bolts with the ring's out-of-plane modes (7 nodal diameters: the 5-, 6- and 7-diameter modes load
+    the bolts' tilt and axial patterns), the decoupled set of the closed-form tests on a seat of one
+    housing mass whose z and tilt_x are coupled (a non-diagonal housing), at a crawl, the ring's z and
+    θ_1 struck: the time domain's ring z and θ_1 follow the coupled modal model's free vibration,
+    sum_i s_i (s_i^T M x_0) cos ω_i t with ring_housing3d's matrices (isotropic supports, as the kernel),
+    over 4 ms; RK4 at ω_max h = 1/4 (measured 3.2e-7 and 2.6e-5 of the stroke; on the diagonal seat
+    they fall with the step, 2.3e-7 -> 1.4e-8 and 2.6e-5 -> 1.6e-6 at 1/8: RK4's own error); allowed 2e-3.  The modal model's bolt rows against the seat and the
+    kernel's cross terms are two constructions; the ring on rigid ground (elastic_ring3d.py's
+    matrices) responds otherwise by far more.  (A seat whose z also moves with its x brings in the
+    members' rotations, which the run holds and the modal model leaves free: not this test.)"""
+    import scipy.linalg
+
+    from fmu_gearbox.physics.elastic_ring3d import build_elastic_ring_model3d
+    from fmu_gearbox.physics.ring_housing3d import build_ring_housing_model3d
+
+    d = rigid_ring_doc(6)
+    d["elastic_ring"]["nodal_diameters"] = 7
+    gs = load_gearset(d)
+    K = np.diag([K_H, K_HT, K_HT])
+    K[0, 1] = K[1, 0] = 0.3 * np.sqrt(K_H * K_HT)
+    se = SuperElement(np.diag([M_H, J_H, J_H]), K, {"ring": (-1, -1, -1)}, seats_out_of_plane={"ring": (0, 1, 2)})
+    iz, it = index3d(1, 3), index3d(1, 4)
+    z0, t0 = 1e-6, 2e-5
+
+    def free_vibration(M, K, t):
+        w2, shapes = scipy.linalg.eigh(K, M)
+        x0 = np.zeros(M.shape[0])
+        x0[iz], x0[it] = z0, t0
+        amp = shapes.T @ (M @ x0)
+        return np.cos(np.outer(t, np.sqrt(np.clip(w2, 0.0, None)))) @ (amp[:, None] * shapes[[iz, it]].T)
+
+    sim = Simulator(gs, SimulationOptions(speed_rpm=0.05, output_torque_Nm=200.0, three_d=True,
+                                          ring_out_of_plane=True, housing=se, housing_damping_ratio=0.0,
+                                          ring_damping_ratio=0.0, integrator="rk4", max_omega_h=0.25))
+    nqp = 3 * (gs.planets + 3)
+    state = sim.get_state()
+    base = state[1 + nqp + 3:1 + nqp + 5].copy()
+    state[1 + nqp + 3] += z0
+    state[1 + nqp + 4] += t0
+    sim.set_state(state)
+    sim.run(4e-3, chunk_s=2e-3)
+    rows = sim.rows()
+    c = sim.three_d_columns["q"]
+    t, got = rows[:, 0] - rows[0, 0], rows[:, c + 3:c + 5] - base
+    model = build_ring_housing_model3d(gs, se, out_of_plane=True, isotropic_supports=True)
+    exact = free_vibration(model.mass, model.stiffness, t)
+    for k, x0k in enumerate((z0, t0)):
+        assert np.max(np.abs(got[:, k] - exact[:, k])) < 2e-3 * x0k, (k, np.max(np.abs(got[:, k] - exact[:, k])) / x0k)
+    ground = build_elastic_ring_model3d(gs, isotropic_supports=True)
+    on_ground = free_vibration(ground.mass, ground.stiffness, t)
+    assert np.max(np.abs(on_ground[:, 0] - got[:, 0])) > 0.1 * z0
