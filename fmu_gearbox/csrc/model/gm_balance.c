@@ -395,3 +395,79 @@ GM_API void gm_balance_model_dense(const gm_balance_model *h, int n, int m, cons
     gm_arrays_t d = model_arrays(h, n, m, P, C, PL, KT, ET, MODE);
     dense_on(&d, K, t, x, v, q0, vn, tref0, U, loaded_b, force, back, stats);
 }
+
+/* -- face slices: each slice's offset from its flank's centre compression ----------------------
+ * The kernel's slice i of helix h of a flank compresses by d_i = c + sigma_h (dh_row . q) +
+ * theta_w s_i (gm_kernel.c x3_slices, x3_slice_tilt; docs/three-d-dynamics.md "Face-sliced
+ * meshes"), c the flank's centre compression the record carries.  The balance's saltations need
+ * each d_i (physics/steady/saltation.py); the record has only the flank's sums, so the tilt and
+ * the half difference are formed here from the same rows.  The few lines of the kernel's static
+ * helpers (oop_dot, x3_wobble) are repeated: gm_kernel.c keeps them file-local. */
+#define SLICE_INV_TWO_PI (1.0 / (2.0 * 3.14159265358979323846))   /* as gm_kernel.c's INV_TWO_PI */
+
+static double slice_dot(const double *row, const double *q, int gat, int pat) {
+    return row[0] * q[gat] + row[1] * q[gat + 1] + row[2] * q[gat + 2] + row[3] * q[pat] + row[4] * q[pat + 1]
+           + row[5] * q[pat + 2];
+}
+
+/* body b's runout tilt (its theta_1, theta_2 components) at q: the kernel's x3_wobble */
+static void slice_wobble(const gm_three_d *g, const double *q, int b, double *e) {
+    const double *w = g->wobble + 2 * b;
+    if (w[0] == 0.0) { e[0] = e[1] = 0.0; return; }
+    double phi = b < 3 ? q[3 * b + 2] - q[2] : q[GM_N_CENTRAL_DOF + 3 * (b - 3) + 2];
+    e[0] = w[0] * cos(phi + w[1]);
+    e[1] = w[0] * sin(phi + w[1]);
+}
+
+GM_API int gm_balance_model_slices(const gm_balance_model *h, int m, const double *P, const double *PL,
+                                   const double *KT, const double *ET, int K, const double *Q, const double *V,
+                                   double *terms, double *offsets) {
+    if (!h->on3 || !h->x3.slices) return 0;
+    const gm3_arrays_t *x3 = &h->x3;
+    const gm_three_d *g = x3->g;
+    const int n = h->n, nq = h->nq, ns = x3->slices, has_te = terms && P[P_HAS_TE] > 0.0;   /* P: with terms */
+    if (offsets)
+        for (int mesh = 0; mesh < 2; mesh++)
+            for (int i = 0; i < ns; i++) offsets[mesh * ns + i] = x3->slice_s[mesh][i];
+    for (int s = 0; terms && s < K; s++) {
+        const double *q = Q + (size_t)s * nq, *v = V + (size_t)s * nq;
+        double *out = terms + (size_t)s * 16 * n;
+        /* the mesh clocks and their rates (gm_kernel.c evaluate: relative to the carrier) */
+        const double tau_s = P[P_ZS] * (q[8] - q[2]) * SLICE_INV_TWO_PI, tau_r = -P[P_ZR] * (q[5] - q[2]) * SLICE_INV_TWO_PI;
+        const double phv_s = v[8] - v[2], phv_r = v[5] - v[2];
+        for (int k = 0; k < n; k++) {
+            const double *L = PL + (size_t)k * GM_NL;
+            const int pat = x3->nqp + 3 * (3 + k);
+            const double ts = tau_s - L[L_GS], tr = tau_r - L[L_GR];
+            /* each flank's stiffness at its clock (sun A, sun B, ring A, ring B) and the static
+             * TE's rate e' (te enters the drive flank's compression as -e, the back flank's as +e) */
+            const double kf[4] = {gm_lookup(KT + K_SUN * m, m, ts),
+                                  P[P_KB_S] * gm_lookup(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB]),
+                                  gm_lookup(KT + K_RING * m, m, tr),
+                                  P[P_KB_R] * gm_lookup(KT + K_RING_BACK * m, m, tau_r - L[L_GRB])};
+            const double ev_s = has_te ? gm_lookup_slope(ET + E_SUN * m, m, ts) * P[P_ZS] * phv_s * SLICE_INV_TWO_PI : 0.0;
+            const double ev_r = has_te ? -gm_lookup_slope(ET + E_RING * m, m, tr) * P[P_ZR] * phv_r * SLICE_INV_TWO_PI : 0.0;
+            for (int mesh = 0; mesh < 2; mesh++) {
+                const int gat = x3->nqp + 3 * (mesh == 0 ? GM_SUN : GM_RING);
+                const double ev = mesh == 0 ? ev_s : ev_r;
+                for (int fl = 0; fl < 2; fl++) {
+                    const int i = 4 * k + 2 * mesh + fl;
+                    const double *trow = g->tilt_row + (size_t)i * GM3_ROW;
+                    double th = slice_dot(trow, q, gat, pat);
+                    if (g->n_tilt_offset) th += g->tilt_offset[i];
+                    if (g->n_wobble) {
+                        double eg[2], ep[2];
+                        slice_wobble(g, q, mesh == 0 ? GM_SUN : GM_RING, eg);
+                        slice_wobble(g, q, 3 + k, ep);
+                        th += trow[1] * eg[0] + trow[2] * eg[1] + trow[4] * ep[0] + trow[5] * ep[1];
+                    }
+                    out[4 * i] = th;
+                    out[4 * i + 1] = g->double_helical ? slice_dot(g->dh_row + (size_t)i * GM3_ROW, q, gat, pat) : 0.0;
+                    out[4 * i + 2] = kf[2 * mesh + fl];
+                    out[4 * i + 3] = fl == 0 ? ev : -ev;
+                }
+            }
+        }
+    }
+    return ns;
+}

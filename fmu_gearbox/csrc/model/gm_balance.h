@@ -81,4 +81,19 @@ GM_API void gm_balance_model_dense(const gm_balance_model *h, int n, int m, cons
                                    const double *vn, const double *tref0, const double *U, int loaded_b,
                                    double *force, double *back, double *stats);
 
+/* Face-sliced meshes (three_d.face_slices = ns >= 2): returns ns (0: none).  offsets (when not
+ * NULL, 2 ns): each slice's place along the face from its helix's centre s_i [m], sun mesh then
+ * ring mesh; terms (when not NULL, K x 4 n x 4) at the K states Q, V (K x nq each, as
+ * gm_balance_model_evaluate's; P, PL, KT, ET the plain arrays, m the tables' length): per flank
+ * 4 k + 2 mesh + fl (planet k; mesh 0 sun, 1 ring; fl 0 flank A, 1 B) its face tilt theta_w
+ * [rad] (lead slope and runout included), a double helix's half difference dh_row . q [m] (0 for
+ * a single helix), the flank's stiffness at its mesh clock [N/m] (the tables' value; not a
+ * stepped wave's step average) and the term r_e [m/s] by which its damper's rate differs from its
+ * compression's rate (the static TE's rate: the damper takes the geometric rate, w = c' + r_e) --
+ * so that slice i of helix h (sigma_h = +1, -1) compresses by c + sigma_h dq + theta_w s_i, c the
+ * flank's centre compression the record carries (gm_kernel.c x3_slices). */
+GM_API int gm_balance_model_slices(const gm_balance_model *h, int m, const double *P, const double *PL,
+                                   const double *KT, const double *ET, int K, const double *Q, const double *V,
+                                   double *terms, double *offsets);
+
 #endif

@@ -105,12 +105,8 @@ def _balance_model(sim):
         raise SimulationError(f"steady state: the balance model has {h.n_q} coordinates ({h.n_out_of_plane} "
                               f"out-of-plane, {h.n_modes} ring modes), the Simulator's {sim.n_q} "
                               f"({model.n_out_of_plane}, {model.n_ring_modes})")
-    if h.face_slices:
-        # a face-sliced mesh loses contact slice by slice: neither the contact state (the mesh
-        # force) nor the compression the saltation reads (the centre line's) sees a slice open
-        raise ParameterError(f"steady state: face-sliced meshes (three_d.face_slices = {h.face_slices}) are not "
-                             f"in the harmonic balance's stability analysis (a slice's contact change is not "
-                             f"seen); use the line spring (three_d.face_slices = 0) or `fmu-gearbox simulate`")
+    # face-sliced meshes (three_d.face_slices): each slice is a nonsmooth element of the stability
+    # analysis of its own (saltation.gear_slice_compressions, gear_contact, gear_saltations)
     return h
 
 
@@ -251,13 +247,15 @@ class GearSystem(PeriodicSystem):
 
     @property
     def has_clearances(self) -> bool:
-        """Whether a bearing has a clearance or rolling elements: contacts that open and close
-        without showing in the mesh forces (``contact_state`` does not see them)."""
+        """Whether a bearing has a clearance or rolling elements, or a mesh face slices: contacts
+        that open and close without showing in the mesh forces (``contact_state`` does not see
+        them; a slice lifts off while its flank still carries load)."""
         P, C = self.arrays[0], self.arrays[1]
         h = self.model
         # 3-D: axial clearances, station bearings (radial clearances at two stations) and sliced
         # rolling elements are contacts of the same kind
-        three_d = h is not None and bool(h.axial_clearances or h.station_bearings or h.roller_slices)
+        three_d = h is not None and bool(h.axial_clearances or h.station_bearings or h.roller_slices
+                                         or h.face_slices)
         return bool(P[L.P_GAP_P] > 0.0 or P[L.P_NROLL] > 0 or np.any(C[:, L.C_GAP] > 0.0) or three_d)
 
     def contact_state(self, t, x, v, p) -> np.ndarray:

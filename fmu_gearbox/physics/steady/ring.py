@@ -40,6 +40,7 @@ def _funcs():
                                       a, a, a, a, a, a),
             "dense": clib.function("gm_balance_model_dense", None, vp, i, i, a, a, a, a, a, a, i,
                                    a, a, a, a, a, a, a, i, a, a, a),
+            "slices": clib.function("gm_balance_model_slices", i, vp, i, a, a, a, a, i, a, a, a, a),
         }
     return _FUNCS
 
@@ -73,6 +74,7 @@ class BalanceModel:
         if not self._h:
             raise ParameterError(f"steady state: {clib.message(err)}")
         self._free = f["free"]
+        self.n_planets = int(n_planets)
         parts = np.zeros(N_PARTS, dtype=np.int32)
         f["parts"](self._h, parts.ctypes.data)
         (self.n_q, self.n_out_of_plane, self.n_modes, self.n_ring_out_of_plane_modes, self.n_housing_modes,
@@ -95,6 +97,30 @@ class BalanceModel:
         self.samples = lambda *args: f["samples"](self._h, *args)
         self.evaluate = lambda *args: f["evaluate"](self._h, *args)
         self.dense = lambda *args: f["dense"](self._h, *args)
+        # face slices: each slice's place along the face from its helix's centre [m] (sun mesh,
+        # ring mesh: 2 x face_slices) and the helices per flank (a double helix: 2)
+        self.helices = 2 if self.double_helical else 1
+        offsets = np.zeros((2, max(self.face_slices, 1)))
+        f["slices"](self._h, 0, None, None, None, None, 0, None, None, None, offsets.ctypes.data)
+        self.slice_offsets_m = offsets[:, :self.face_slices]
+        self._slices = f["slices"]
+
+    def slice_terms(self, arrays, Q: np.ndarray, V: np.ndarray) -> np.ndarray:
+        """Per flank at the states Q, V (K x n_q each, the model's full coordinates and rates; arrays
+        the plain P, C, PL, KT, ET): K x 4N x 4 -- the face tilt [rad], a double helix's half
+        difference [m], the flank's stiffness at its mesh clock [N/m] and r_e [m/s], the static
+        TE's part of the damper's rate (w = c' + r_e); flank 4 k + 2 mesh + fl (planet k; sun mesh
+        0, ring 1; flank A 0, B 1) -- gm_balance_model_slices: slice i of helix h compresses by the
+        flank's centre compression + sigma_h dq + tilt s_i."""
+        Q = np.ascontiguousarray(Q, dtype=float)
+        V = np.ascontiguousarray(V, dtype=float)
+        P, _, PL, KT, _ = arrays
+        ET = arrays[4]
+        K = Q.shape[0]
+        out = np.zeros((K, 4 * self.n_planets, 4))
+        self._slices(self._h, int(KT.shape[1]), P.ctypes.data, PL.ctypes.data, KT.ctypes.data, ET.ctypes.data, K,
+                     Q.ctypes.data, V.ctypes.data, out.ctypes.data, None)
+        return out
 
     @property
     def ring(self) -> bool:

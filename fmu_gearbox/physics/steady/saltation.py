@@ -306,19 +306,24 @@ def fourier_orbit(k: np.ndarray, X: np.ndarray, period_s: float) -> Callable:
 
 def saltations(orbit: Callable, accel: Callable, compression: Callable, state: Callable, jacobians: Callable,
                steps: np.ndarray, period_s: float, contact: np.ndarray, idx: np.ndarray, spans, Jx, Jv,
-               surfaces: np.ndarray | None = None):
+               surfaces: np.ndarray | None = None, merge: Callable | None = None):
     """(spans, saltations) for floquet.floquet: every contact change between two of the N samples
     located on the orbit (``clamp_changes``, ``jumps``), and where a compression crosses 0 the
     saltation of the force's jump, placed in the product (``placed``); the Jacobians Jx, Jv (of
     the samples idx) of the entries beside a change replaced in place by ``jacobians(t, x, v)``'s
     at the middle of their stretch.  ``contact`` (N x m): the contact state at the samples
     (t_k = k T / N); ``idx``, ``spans``: floquet.groups'; the callables as ``jumps``';
-    ``surfaces``: as ``crossings``'."""
+    ``surfaces``: as ``crossings``'; ``merge(surface, comp)`` (None: none) -> the surface crossings
+    [(k, column)] to saltate, from ``crossings``' and the compressions at the samples: where
+    several elements' crossings are one (``merge_face_slices``), a column of ``compression`` beyond
+    the contact state's may stand for them."""
     N = contact.shape[0]
     t = np.arange(N) * (period_s / N)
     x, v = orbit(t)
     comp = compression(t, x, v)
-    surface, clamp = crossings(contact, comp, surfaces)
+    surface, clamp = crossings(contact, comp[:, :contact.shape[1]], surfaces)
+    if merge is not None:
+        surface = merge(surface, comp)
     found = clamp_changes(orbit, state, t, period_s, clamp)
     found += jumps(orbit, accel, compression, steps, t, period_s, surface, comp)
     spans, where, (touched, offset) = placed(found, idx, spans, N)
@@ -383,17 +388,148 @@ def tilting_flanks(g) -> bool:
     return bool(getattr(g, "n_out_of_plane", 0))
 
 
+def face_slices(g) -> int:
+    """The face slices per flank and helix of a GearSystem's 3-D meshes (``[three_d] face_slices``;
+    0: each flank is the line spring)."""
+    h = getattr(g, "model", None)
+    return int(h.face_slices) if h is not None and getattr(h, "n_out_of_plane", 0) else 0
+
+
+def _flank_columns(g):
+    """(flank, mesh, absent) of each column of ``gear_compressions`` (4N each): the kernel's flank
+    index 4 k + 2 mesh + fl (fl 0: flank A, 1: B), the mesh (0 sun, 1 ring) and whether the flank
+    is absent (its offset < 0)."""
+    n, P = g.n_planets, g.arrays[0]
+    flank, mesh_of, absent = [], [], []
+    for loaded in (True, False):
+        b_side = g.loaded_b == loaded
+        for mesh in (0, 1):
+            off = P[(L.P_B_S if mesh == 0 else L.P_B_R) if b_side else (L.P_BA_S if mesh == 0 else L.P_BA_R)]
+            flank += [4 * k + 2 * mesh + (1 if b_side else 0) for k in range(n)]
+            mesh_of += [mesh] * n
+            absent += [off < 0.0] * n
+    return np.array(flank), np.array(mesh_of), np.array(absent)
+
+
+def _slice_parts(g, t, x, v, p, centre=None):
+    """(d, helix, terms, absent) of ``gear_slice_compressions`` unflattened: d K x 4N x H x ns,
+    helix K x 4N x H, the flanks' terms (ring.BalanceModel.slice_terms) K x 4N x 4 in the columns'
+    order, absent (4N,)."""
+    h = g.model
+    t = np.asarray(t, float)
+    if centre is None:
+        centre = gear_compressions(g, t, x, v, p)
+    Q, V = g._states(t, x, v, p)[:2]
+    flank, mesh_of, absent = _flank_columns(g)
+    terms = h.slice_terms(g.arrays, Q, V)[:, flank]            # K x 4N x 4
+    th, dq = terms[:, :, 0], terms[:, :, 1]
+    sigma = np.array([1.0, -1.0])[:h.helices]
+    helix = centre[:, :, None] + sigma[None, None, :] * dq[:, :, None]                     # K x 4N x H
+    s = h.slice_offsets_m[mesh_of]                                                         # 4N x ns
+    d = helix[:, :, :, None] + th[:, :, None, None] * s[None, :, None, :]                  # K x 4N x H x ns
+    return d, helix, terms, absent
+
+
+def gear_slice_compressions(g, t, x, v, p, centre: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(slices, helices): the compression of each face slice of a GearSystem's flanks [m] (K x 4N H
+    ns: the flanks in ``gear_compressions``' order, within each its helices (H: 2 for a double
+    helix, else 1), within each its ns slices along the face) and of each helix's centre (K x 4N H).
+    Slice i of helix h compresses by d_i = c + sigma_h dq + theta_w s_i (csrc/model/gm_kernel.c
+    ``x3_slices``; docs/three-d-dynamics.md "Face-sliced meshes"): c the flank's centre compression
+    (``gear_compressions``, or ``centre`` when the caller has it), theta_w its face tilt, dq a
+    double helix's half difference (gm_balance_model_slices) and s_i the slice's place along the
+    face; the helix's centre is c + sigma_h dq (the mean of its slices': the s_i are symmetric).
+    An absent flank's are -1."""
+    d, helix, _, absent = _slice_parts(g, t, x, v, p, centre)
+    d[:, absent] = -1.0
+    helix[:, absent] = -1.0
+    K = d.shape[0]
+    return d.reshape(K, -1), helix.reshape(K, -1)
+
+
+def gear_slice_contacts(g, t, x, v, p) -> tuple[np.ndarray, np.ndarray]:
+    """(slices, helices) as ``gear_slice_compressions``, each value phi = min(d, f / k) [m]: > 0
+    exactly while the slice pushes -- its compression d > 0 and its force f = k d + c_m w > 0 (per
+    slice k / (n H) and c_m / (n H); gm_kernel.c clamps f at 0) -- so phi crosses 0 where the
+    slice's contact changes, whichever way: at d = 0 where it enters with w > 0 (its force jumps
+    by its damper term, the saltation's), at f = 0 where it leaves through the clamp (continuous;
+    only the Jacobian changes, and the change is located there, not at d = 0, which follows up to
+    c_m |w| / k later -- a fixed time, not a fraction of the sample interval).  w, the damper's
+    (geometric) rate: the compression's rate along the orbit (central differences over 1e-3 of a
+    mesh period) plus the static TE's part (gm_balance_model_slices); a runout's rate, which the
+    kernel's damper does not take, is in it (a location error of the clamp of order c_m / k times
+    the runout's rate)."""
+    t = np.asarray(t, float)
+    hs = 1e-3 * g.mesh_period(p)
+    d, helix, terms, absent = _slice_parts(g, t, x, v, p)
+    dp, hp, _, _ = _slice_parts(g, t + hs, x + hs * v, v, p)
+    dm, hm, _, _ = _slice_parts(g, t - hs, x - hs * v, v, p)
+    P = g.arrays[0]
+    _, mesh_of, _ = _flank_columns(g)
+    cm = np.where(mesh_of == 0, P[L.P_CM_S], P[L.P_CM_R])                                  # 4N
+    k = terms[:, :, 2]
+    ratio = np.where(k > 0.0, cm[None, :] / np.where(k > 0.0, k, 1.0), np.inf)             # c_m / k [s]
+    r_e = terms[:, :, 3]
+    w_d = (dp - dm) / (2.0 * hs) + r_e[:, :, None, None]
+    w_h = (hp - hm) / (2.0 * hs) + r_e[:, :, None]
+    with np.errstate(invalid="ignore"):
+        phi = np.minimum(d, np.where(np.isfinite(ratio)[:, :, None, None], d + ratio[:, :, None, None] * w_d, -1.0))
+        phi_h = np.minimum(helix, np.where(np.isfinite(ratio)[:, :, None], helix + ratio[:, :, None] * w_h, -1.0))
+    phi[:, absent] = -1.0
+    phi_h[:, absent] = -1.0
+    K = d.shape[0]
+    return phi.reshape(K, -1), phi_h.reshape(K, -1)
+
+
+def merge_face_slices(first: int, n_slices: int, n_helices: int, helix_first: int) -> Callable:
+    """``saltations``' merge for face slices: the slices of one helix cross together where its face
+    does not tilt (theta_w = 0: an untilted spur-like flank; all n of them cross inside the
+    interval and their compressions differ by less than 2 x ``_SIDE`` (n - 1) of its change, so
+    neighbours' crossings are closer than the states beside a crossing -- ``jumps`` -- are
+    apart).  Their surfaces are then one: the helix's centre compression (column helix_first +
+    the helix) crosses 0 there, and its acceleration jump holds all n slices' (the line spring's
+    saltation).  Separately, each would see its neighbours' jumps and their gradients
+    (c + s_i theta_w: rank 2) could not part them (``_separate_simultaneous``).  The slice
+    columns: ``first`` + helix n + i, for the ``n_helices`` helices of all flanks."""
+
+    def merge(surface, comp):
+        N = comp.shape[0]
+        out, helices = [], {}
+        for k, j in surface:
+            if first <= j < first + n_helices * n_slices:
+                helices.setdefault((k, (j - first) // n_slices), []).append((k, j))
+            else:
+                out.append((k, j))
+        for (k, hx), members in helices.items():
+            if len(members) == n_slices:
+                cols = first + hx * n_slices + np.arange(n_slices)
+                a, b = comp[k, cols], comp[(k + 1) % N, cols]
+                spread = max(float(np.ptp(a)), float(np.ptp(b)))
+                if spread <= 2.0 * _SIDE * (n_slices - 1) * abs(float(np.mean(b) - np.mean(a))):
+                    out.append((k, helix_first + hx))
+                    continue
+            out.extend(members)
+        return out
+
+    return merge
+
+
 def gear_contact(g, t, x, v, p, mesh: np.ndarray | None = None) -> np.ndarray:
     """The contact state of a GearSystem's nonsmooth elements at K states: the flanks'
     (``GearSystem.contact_state``, or ``mesh`` when the caller has it); on the 3-D model
     (``tilting_flanks``) each flank's compression > 0 as well (where its tilting moment acts:
     4N columns more, the same order); and, with a bearing clearance (``bearing_clearances``),
-    each bearing's damper acting (h > 0), 3 + N columns more.  The planar rigid model without
-    clearances: ``mesh`` itself."""
+    each bearing's damper acting (h > 0), 3 + N columns more.  With face slices (``face_slices``)
+    each slice pushing (``gear_slice_contacts`` > 0: 4N H ns columns) in place of the flanks'
+    compressions.  The planar rigid model without clearances: ``mesh`` itself."""
     if mesh is None:
         mesh = g.contact_state(t, x, v, p)
     cols = [mesh]
-    if tilting_flanks(g):
+    if face_slices(g):
+        # sliced: each slice pushing (its force, its share of the moment and its damper acting) in
+        # place of the centre's compression, which no force switches at
+        cols.append(gear_slice_contacts(g, t, x, v, p)[0] > 0.0)
+    elif tilting_flanks(g):
         cols.append(gear_compressions(g, t, x, v, p) > 0.0)
     if bearing_clearances(g):
         cols.append(gear_bearing_compressions(g, t, x, v, p) > 0.0)
@@ -410,6 +546,9 @@ def gear_saltations(g, X, k, p, period_s: float, contact: np.ndarray, idx: np.nd
         return g.jacobians(t, x, v, p, central=False)[1:]
 
     m = 4 * g.n_planets
+    ns = face_slices(g)
+    if ns:
+        return _sliced_saltations(g, X, k, p, period_s, contact, idx, spans, Jx, Jv, jac, ns)
     tilt = tilting_flanks(g)
     bearings = contact.shape[1] > (2 if tilt else 1) * m
     surfaces = None
@@ -434,6 +573,35 @@ def gear_saltations(g, X, k, p, period_s: float, contact: np.ndarray, idx: np.nd
 
     return saltations(fourier_orbit(k, X, period_s), lambda t, x, v: g.forces(t, x, v, p), comp, state,
                       jac, g.fd_relative_step * g.scale, period_s, contact, idx, spans, Jx, Jv, surfaces)
+
+
+def _sliced_saltations(g, X, k, p, period_s, contact, idx, spans, Jx, Jv, jac, ns):
+    """``gear_saltations`` with face slices: each slice its own nonsmooth element (its force
+    k_i d_i + c_i w_i jumps by its damper term c_i max(w_i, 0) where d_i crosses 0, as a line's),
+    each change located on the orbit where its ``gear_slice_contacts`` value crosses 0 (a re-entry
+    at d_i = 0 with the saltation of its jump; a loss through the clamp where f_i = 0, whose jump
+    is nil).  The flanks' force
+    columns of the contact state change only where the last slice leaves or the first enters (a
+    slice's surface, saltated there) or through the clamp: they are given a compression of one
+    sign, so their changes are located (``clamp_changes``) but not saltated twice.  Slices of an
+    untilted helix crossing together are one surface (``merge_face_slices``)."""
+    m = 4 * g.n_planets
+    ms = m * g.model.helices * ns
+    bearings = contact.shape[1] > m + ms
+
+    def comp(t, x, v):
+        d, helix = gear_slice_contacts(g, t, x, v, p)
+        ones = np.ones((d.shape[0], m))
+        parts = [ones, d] + ([gear_bearing_compressions(g, t, x, v, p)] if bearings else []) + [helix]
+        return np.hstack(parts)
+
+    def state(t, x, v):
+        return gear_contact(g, t, x, v, p)
+
+    helix_first = contact.shape[1]
+    return saltations(fourier_orbit(k, X, period_s), lambda t, x, v: g.forces(t, x, v, p), comp, state,
+                      jac, g.fd_relative_step * g.scale, period_s, contact, idx, spans, Jx, Jv, None,
+                      merge_face_slices(m, ns, ms // ns, helix_first))
 
 
 def margins(C: np.ndarray, top_harmonic: int) -> list[tuple[int, float, float, float, float]]:
@@ -473,9 +641,13 @@ def grazing(stretches) -> bool:
 
 def gear_margins(g, t, x, v, p, top_harmonic: int):
     """``margins`` of a GearSystem's orbit at K equally spaced times t of its period (states x, v):
-    the flanks' compressions (``gear_compressions``) and, with a bearing clearance, the bearings'
-    h (``gear_bearing_compressions``)."""
+    the flanks' compressions (``gear_compressions``; with face slices each slice's instead,
+    ``gear_slice_compressions``) and, with a bearing clearance, the bearings' h
+    (``gear_bearing_compressions``)."""
     C = gear_compressions(g, t, x, v, p)
+    if face_slices(g):
+        # sliced: the slices' compressions are the contacts (a centre crossing 0 switches nothing)
+        C = gear_slice_compressions(g, t, x, v, p, C)[0]
     if bearing_clearances(g):
         C = np.hstack([C, gear_bearing_compressions(g, t, x, v, p)])
     return margins(C, top_harmonic)
