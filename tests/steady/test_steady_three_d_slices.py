@@ -50,9 +50,9 @@ def test_untilted_slices_cross_together_and_give_the_line_springs_saltations(mon
     contact for 8 % of the period, the faces do not tilt, so all 4 slices of a flank open and close
     at the same instant -- one surface (saltation.merge_face_slices), whose saltation is the line
     spring's.  Per interval the summed saltation matrices agree with the line spring's to 1e-6 of
-    the largest (measured 2e-10), and the largest multipliers to 1e-5 (the line spring groups samples
-    the sliced analysis takes alone: measured 4e-7 on the largest).  Each slice saltated
-    separately instead (no merge) the monodromy is wrong by orders of magnitude (|mu| ~ 1e22):
+    the largest (measured 2.3e-9), and the six largest multipliers to 1e-5 (the line spring groups
+    samples the sliced analysis takes alone: measured 2.3e-6).  Each slice saltated
+    separately instead (no merge) the monodromy is wrong by orders of magnitude (|mu| ~ 1e31):
     the states beside a crossing straddle the other three slices' surfaces."""
     wave = _wave(0.45)
     opts = SteadyOptions(harmonics=6)
