@@ -2,6 +2,7 @@
 against the time domain, and the fingerprint that shows the line spring's results unchanged.
 
     .venv/bin/python benchmarks/floquet_face_slices.py validate [rpm,rpm,...]   # ~1.5 s a speed
+    .venv/bin/python benchmarks/floquet_face_slices.py resolved RPM H STEPS:REL[,STEPS:REL]  # ~15 s each at 32768
     .venv/bin/python benchmarks/floquet_face_slices.py fingerprint TREE > fp.json
 
 ``validate``: tests/steady/test_steady_three_d_slices.py's partial-contact set (3 planets, 15 deg
@@ -11,6 +12,10 @@ emptied: the contact changes still located), the separation rate of two Simulato
 steps a mesh, 160 periods, fit 40-160, seeds 1 and 2) and the largest multiplier of a central
 finite-difference monodromy of the Simulator over one period (RK4, 1024 steps a mesh, steps 1e-5
 and 1e-3 of the unknowns' scales: at the smaller the crossings' shifts are below a step).
+
+``resolved``: the same set's sampled largest multiplier at H harmonics against the finite-difference
+monodromy from its orbit with STEPS RK4 steps a mesh and steps REL of the scales (32768 steps: the
+crossings' shifts by the 1e-4 and 1e-3 steps span integration steps).
 
 ``fingerprint TREE``: SHA-256 of the coefficients, statistics and multipliers of 3-D line-spring
 balances (face_slices = 0) -- the 3-D contact-loss set and the spur set at 14000 rpm (H = 6), the
@@ -128,8 +133,24 @@ def validate(rpms):
               f"{td[1]:.5f}  {fd[0]:.5f}  {fd[1]:.5f}  {s.stability.grazing!s:7}  {c1:.2f}   {w1:.2f}", flush=True)
 
 
+def resolved(rpm, H, runs):
+    doc = _docs(Path(__file__).resolve().parents[1])
+    from fmu_gearbox.physics.steady import SteadyOptions, steady_state
+
+    s = steady_state(doc(4, 15.0, 20.0), rpm, 300.0, fixed_member="ring", overrides=_wave(0.3),
+                     options=SteadyOptions(harmonics=H), three_d=True)
+    print(f"{rpm:.0f} rpm, H = {H}: sampled {s.stability.max_modulus:.5f}", flush=True)
+    for steps, rel in runs:
+        c0 = time.process_time()
+        print(f"  fd monodromy {steps} steps a mesh, step {rel:g}: {_monodromy(s, steps, rel):.5f} "
+              f"({time.process_time() - c0:.1f} s CPU)", flush=True)
+
+
 if __name__ == "__main__":
-    if sys.argv[1] == "fingerprint":
+    if sys.argv[1] == "resolved":
+        resolved(float(sys.argv[2]), int(sys.argv[3]),
+                 [(int(a.split(":")[0]), float(a.split(":")[1])) for a in sys.argv[4].split(",")])
+    elif sys.argv[1] == "fingerprint":
         fingerprint(Path(sys.argv[2]).resolve())
     else:
         speeds = sys.argv[2] if len(sys.argv) > 2 else "3000,5000,6000,7000,8000,9000,10000,11000,12000"
