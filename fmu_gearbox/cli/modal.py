@@ -50,7 +50,8 @@ in a sun-fixed one), branches followed per mode kind and ring family.
 scikit-fem).  At rest only: the coupled modes, each with its share of kinetic energy in the housing;
 with ``--elastic-ring`` (or a gear set whose ring is elastic) the elastic ring on the housing, each
 mode with its housing and ring-deformation shares; with ``--3d`` the 3-D model on it (the seats'
-x, y, theta move both bearing stations; the axial and tilting supports stay on ground).
+x, y, theta move both bearing stations; the axial and tilting supports act against a seat's z
+and tilts where it has them, else on ground).
 
   fmu-gearbox modal hdbt450 --housing housing.npz
 """

@@ -97,7 +97,7 @@ def markdown() -> str:
            "(`--set ring.model=elastic`) it is PlanetaryGearbox_NAME_elastic_ring_housing: the elastic-ring FMU's "
            "variables, then these. With `--3d` it is PlanetaryGearbox_NAME_3d_housing (the 3-D FMU's variables, "
            "then these) or, with the elastic ring, PlanetaryGearbox_NAME_3d_elastic_ring_housing (the 3-D "
-           "elastic-ring FMU's, then these; the ring's seat in x, y, theta only: docs/elastic-ring.md).\n",
+           "elastic-ring FMU's, then these; docs/elastic-ring.md).\n",
            table(declare_housing({"ring": (0, 1, 2)}, [None, None])),
            "With a housing file whose ring bolts sit each on a seat of its own (docs/housing.md \"Per-bolt "
            "seats\"; the elastic ring on S bolts), the ring's seat is the bolts' stiffness-weighted rigid "

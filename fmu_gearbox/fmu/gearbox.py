@@ -482,7 +482,8 @@ def fmu_spec(source, overrides: Mapping[str, Any] | None = None, *, name: str | 
     housing's; its modes follow the out-of-plane coordinates in the state, as in the Simulator
     (docs/housing.md "Under the 3-D model").  All three (``..._3d_elastic_ring_housing``): the 3-D
     elastic-ring FMU's variables, then the housing's, the housing's modes after the ring's in the
-    state (docs/elastic-ring.md "On a flexible housing"; the ring's seat in x, y, θ only)."""
+    state (docs/elastic-ring.md "On a flexible housing"; a ring seat in z and tilts too: "The ring's
+    seat in z and tilts")."""
     from ..physics.dynamics import housing_data
     from ..physics.dynamics.cdata import gearset_text
     from ..physics.dynamics.elastic_ring_data import is_elastic

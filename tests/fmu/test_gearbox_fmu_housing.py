@@ -180,14 +180,8 @@ def test_the_refusals_name_the_file_or_the_option(tmp_path, capsys, housing_file
     code, out, err = run_cli(capsys, *base, "--housing", str(bad))
     assert code == 2 and "bad.npz" in err and "stiffness" in err
     # (--3d with the housing builds: tests/fmu/test_gearbox_fmu3d_housing.py; with the elastic ring too,
-    # tests/fmu/test_gearbox_fmu3d_elastic_ring_housing.py, but not on a ring seat that tilts)
-    se = hand_housing()
-    M, K = np.zeros((6, 6)), np.zeros((6, 6))   # a sixth coordinate: the ring seat's tilt
-    M[:5, :5], K[:5, :5], M[5, 5], K[5, 5] = se.mass, se.stiffness, 1.0, 1e8
-    tilting = tmp_path / "tilting.npz"
-    save_superelement(tilting, SuperElement(M, K, se.seats, seats_out_of_plane={"ring": (-1, 5, -1)}))
-    code, out, err = run_cli(capsys, *base, "--housing", str(tilting), "--3d", "--set", "ring.model=elastic")
-    assert code == 2 and "seat_dofs of ring" in err and "Traceback" not in err
+    # tests/fmu/test_gearbox_fmu3d_elastic_ring_housing.py, also on a ring seat that tilts: the
+    # Simulator's tests/physics/test_ring_seat_3d.py)
     code, out, err = run_cli(capsys, "build", "--fmu", "Motor", "--housing", str(housing_file))
     assert code == 2 and "--housing applies to a gear set" in err
     assert not list(tmp_path.glob("*.fmu"))

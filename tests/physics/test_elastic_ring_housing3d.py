@@ -227,15 +227,18 @@ def test_free_vibration_rings_at_the_coupled_3d_modal_frequencies(case):
 
 # -- 5. refusals -------------------------------------------------------------------------------------------
 
-def test_a_ring_seat_of_six_directions_is_refused_naming_seat_dofs():
+def test_a_ring_seat_of_six_directions_is_taken():
+    """The ring's axial and tilting supports act against its seat's z and tilts (docs/elastic-ring.md
+    "The ring's seat in z and tilts"; physics in tests/physics/test_ring_seat_3d.py): the Simulator
+    and the modal model both take a ring seat with a tilt coordinate, and the run stays finite."""
     se = coupled_housing()
     six = SuperElement(se.mass, se.stiffness, se.seats, seats_out_of_plane={"ring": (-1, 5, -1)})
     gs = load_gearset(smooth_waves(ring3d_doc(6)))
-    with pytest.raises(ParameterError, match="seat_dofs of ring"):
-        Simulator(gs, SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, three_d=True, housing=six))
+    sim = Simulator(gs, SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, three_d=True, housing=six))
+    sim.advance(2 * sim.mesh_period_s)
+    assert np.all(np.isfinite(sim.state))
     from fmu_gearbox.physics.ring_housing3d import build_ring_housing_model3d
-    with pytest.raises(ParameterError, match="seat_dofs of ring"):
-        build_ring_housing_model3d(gs, six)
+    assert build_ring_housing_model3d(gs, six) is not None
 
 
 def test_per_bolt_seats_still_need_the_elastic_ring():
@@ -246,9 +249,9 @@ def test_per_bolt_seats_still_need_the_elastic_ring():
                                                      housing=flange_housing(6)))
 
 
-def test_the_ring_seat_of_six_directions_is_refused_by_the_command_line(capsys, tmp_path):
+def test_the_ring_seat_of_six_directions_runs_from_the_command_line(capsys, tmp_path):
     """`simulate --3d` and `modal --3d --elastic-ring` on a housing file whose ring seat has a tilt:
-    exit 2 naming seat_dofs, no traceback."""
+    exit 0; a wrong option there still exits 2 naming it, without a traceback."""
     se = coupled_housing()
     path = tmp_path / "six.npz"
     save_superelement(path, SuperElement(se.mass, se.stiffness, se.seats, seats_out_of_plane={"ring": (-1, 5, -1)}))
@@ -258,7 +261,7 @@ def test_the_ring_seat_of_six_directions_is_refused_by_the_command_line(capsys, 
                  ("simulate", str(gs_file), "--3d", "--housing", str(path), "--duration", "0.001", "--speed-rpm",
                   "1000", "--output-torque-Nm", "300")):
         code, _, err = run_cli(capsys, *argv)
-        assert code == 2 and "seat_dofs of ring" in err and "Traceback" not in err, (argv, err)
+        assert code == 0 and "Traceback" not in err, (argv, err)
     code, _, err = run_cli(capsys, "modal", str(gs_file), "--3d", "--housing", str(path), "--elastic-ring",
                            "--ring-modes", "1")
     assert code == 2 and "--ring-modes" in err and "Traceback" not in err
