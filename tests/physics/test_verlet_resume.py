@@ -30,6 +30,15 @@ def _stepped(wave: str):
     return load_gearset(doc)
 
 
+def _one_call_and_32(long_run, short_run) -> float:
+    """128 steps of max_step: one call on long_run, 32 calls of 4 on short_run; returns the step [s]."""
+    h = long_run.max_step_s
+    long_run.advance(128 * h, outputs=False)
+    for _ in range(32):
+        short_run.advance(4 * h, outputs=False)
+    return h
+
+
 @pytest.mark.parametrize("three_d", [False, True])
 @pytest.mark.parametrize("summary", [False, True])
 def test_many_short_calls_are_one_long_call_bit_for_bit(three_d, summary):
@@ -41,10 +50,7 @@ def test_many_short_calls_are_one_long_call_bit_for_bit(three_d, summary):
     if summary:   # the 3-D run summary samples every output: the reused record must carry them too
         for sim in (long_run, short_run):
             sim.model.start_summary(0.0)
-    h = long_run.max_step_s
-    long_run.advance(128 * h, outputs=False)
-    for _ in range(32):
-        short_run.advance(4 * h, outputs=False)
+    h = _one_call_and_32(long_run, short_run)
     nq = long_run.model.n_q
     a, b = long_run.get_state(), short_run.get_state()
     assert np.array_equal(a[1:1 + 2 * nq], b[1:1 + 2 * nq])     # q and v, every bit
@@ -75,10 +81,7 @@ def test_smooth_waves_many_short_calls_are_one_long_call_bit_for_bit(case):
     assert not long_run.model.jumps(), "the case needs smooth waves"
     for sim in (long_run, short_run):
         sim.start_summary(0.0)
-    h = long_run.max_step_s
-    long_run.advance(128 * h, outputs=False)
-    for _ in range(32):
-        short_run.advance(4 * h, outputs=False)
+    h = _one_call_and_32(long_run, short_run)
     nq = long_run.model.n_q
     a, b = long_run.get_state(), short_run.get_state()
     assert np.array_equal(a[1:4 + 2 * nq], b[1:4 + 2 * nq])     # q, v and the reference angles, every bit
