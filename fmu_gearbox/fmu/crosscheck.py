@@ -46,6 +46,7 @@ WINE_TIMEOUT_S = 300
 class Check:
     ok: bool
     note: str
+    ran: bool = True     # False: nothing to run it with (no wine), so no verdict on the binary
 
 
 @dataclass(frozen=True)
@@ -179,7 +180,7 @@ def win64_against_linux64(spec: FmuSpec, guid: str, linux_so: Path, win_dll: Pat
                           fmi_version: int = 2) -> Check:
     launcher = wine()
     if launcher is None:
-        return Check(False, "no wine to run it (Debian: wine64; `make win64` installs it)")
+        return Check(False, "no wine to run it (Debian: wine64; `make win64` installs it)", ran=False)
     inputs = check_inputs(spec)
     outputs = [vr for vr, v in enumerate(spec.variables) if v.causality == OUTPUT and v.kind == REAL]
     host, host_exe = _host(False, fmi_version), _host(True, fmi_version)

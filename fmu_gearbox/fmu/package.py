@@ -620,7 +620,7 @@ def build(spec: FmuSpec, out_dir: Path, fmi_version: int = 2, validate: bool = T
                 notes.append(f"{win.note}; {check.note}")
                 has_win64 = True
             else:
-                notes.append(f"win64 left out: {FAILED_CHECK}{check.note}")
+                notes.append(f"win64 left out: {FAILED_CHECK if check.ran else ''}{check.note}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{spec.model_identifier}.fmu"
