@@ -15,12 +15,13 @@ import pytest
 
 from fmu_gearbox.errors import ParameterError
 from fmu_gearbox.physics.dynamics import SimulationOptions, Simulator
+from fmu_gearbox.physics.dynamics.three_d import rec3_labels
 from fmu_gearbox.physics.model3d import index3d, stage3d
 from fmu_gearbox.physics.params import load_gearset
 from fmu_gearbox.physics.superelement import SuperElement
 
 from .dynamics_helpers import balance_residual_J, housing_disturbed_run
-from .test_elastic_ring_3d_bolts import bolted_doc
+from .test_elastic_ring_3d_bolts import K_AX, bolted_doc
 from .test_elastic_ring_bolt_seats import flange_housing
 from .test_elastic_ring_housing import smooth_waves
 from .test_elastic_ring_housing3d import ring3d_doc
@@ -279,7 +280,54 @@ def test_energy_balance_with_the_ring_seat_moving_in_z_and_tilt(case, damping):
     assert residuals[1] < 1e-4 and residuals[0] / residuals[1] > 3.0, residuals
 
 
-# -- 4. what is still refused ---------------------------------------------------------------------------------
+# -- 4. the recorded axial support force against the seat ------------------------------------------------
+
+C_AX_BOLT = 2e3    # each bolt's axial damper [N s/m]: 2.6 % of the recorded force below from the seat's rate
+
+
+@pytest.mark.parametrize("supports", [0, 6])
+def test_the_recorded_axial_support_force_acts_against_the_moving_seat(supports):
+    """The ring's recorded axial support force (axial_support_force_N) is its supports' force on the ring
+    against the seat, from the row's own state: held, -K_A (z - z_s) (the [three_d.ring] spring, no
+    damper: undamped); on S = 6 bolts with their dampers, the bolts' axial springs and dampers summed,
+    -sum_b [k_ax (w_b) + c_ax (w_b')] = -S k_ax (z - z_s) - S c_ax (z' - z_s') (sum_b R tau_b and
+    R tau_sb vanish on equal spacings; the 4-diameter out-of-plane modes load no bolt sum).  z_s, z_s'
+    from the housing's modal coordinates and the seat's out-of-plane rows.  Against ground the record
+    misses by 15 % of its size (before issue 25's fix), without the seat's rate in the dampers by 2.6 %."""
+    d = undamped(smooth_waves(bolted_doc())) if supports else rigid_ring_doc(0)
+    if supports:
+        d["elastic_ring"].update(support_axial_damping_N_s_per_m=C_AX_BOLT, support_tilting_damping_Nm_s_per_rad=2.0)
+    gs = load_gearset(d)
+    sim = Simulator(gs, SimulationOptions(speed_rpm=500.0, output_torque_Nm=300.0, three_d=True,
+                                          ring_out_of_plane=bool(supports), housing=housing9(),
+                                          housing_damping_ratio=0.0, ring_damping_ratio=0.0), record=True)
+    nqp = 3 * (gs.planets + 3)
+    state = sim.get_state()
+    state[1 + nqp + 3] += 1e-6                                   # the ring's z and theta_1 struck
+    state[1 + nqp + 4] += 1e-5
+    sim.set_state(state)
+    sim.run(3e-4)
+    rows = sim.rows()
+    c3, ch = sim.three_d_columns, sim.housing_columns
+    record = rows[:, c3["outputs"] + rec3_labels(gs.planets).index("axial_support_force_N.ring")]
+    z, zv = rows[:, c3["q"] + 3], rows[:, c3["v"] + 3]           # the ring's z (body 1) and its rate
+    seat_z = sim.housing_modes.seat_rows_out_of_plane[:, 3]      # the ring seat's z per modal coordinate
+    zs, zsv = rows[:, ch["q"]:ch["v"]] @ seat_z, rows[:, ch["v"]:ch["a"]] @ seat_z
+    if supports:
+        k, c = supports * K_AX, supports * C_AX_BOLT
+    else:
+        k, c = K_A, 0.0
+    want = -(k * (z - zs) + c * (zv - zsv))
+    scale = np.abs(want).max()
+    assert scale > 1.0
+    np.testing.assert_allclose(record, want, rtol=0.0, atol=1e-12 * scale)
+    # the seat matters: against ground (and, with dampers, without the seat's rate) the record differs
+    assert np.abs(-(k * z + c * zv) - want).max() > 1e-2 * scale
+    if supports:
+        assert np.abs(-(k * (z - zs) + c * zv) - want).max() > 1e-2 * scale
+
+
+# -- 5. what is still refused ---------------------------------------------------------------------------------
 
 def test_per_bolt_seats_with_a_ring_seat_in_z_or_tilt_are_refused_naming_the_file():
     """Per-bolt seats carry each bolt's x, y and replace the ring's whole seat, so a ring seat in z (or

@@ -72,6 +72,20 @@ static inline void gmh_seat_in_carrier(const double *s, const double *sv, double
     out[3] = out[5] - w_c * out[0];
 }
 
+/* A seat of six directions' z, tilts (s3) and rates (sv3, housing axes) as the member's own coordinates
+ * (z, theta_1, theta_2: qs; rates qsv), its tilts in the carrier frame as gmh_seat_in_carrier. */
+static inline void gmh_seat3_in_carrier(const double *s3, const double *sv3, double cs, double sn, double w_c,
+                                        double *qs, double *qsv) {
+    double t[6];
+    gmh_seat_in_carrier(s3 + 1, sv3 + 1, cs, sn, w_c, t);
+    qs[0] = s3[0];
+    qs[1] = t[0];
+    qs[2] = t[1];
+    qsv[0] = sv3[0];
+    qsv[1] = t[2];
+    qsv[2] = t[3];
+}
+
 /* A seat of six directions under the 3-D model (gm_kernel.c evaluate_body, three_d 4): member b's
  * housing supports' block of the remainder, K and C over (z, theta_1, theta_2) (gmh_support3),
  * which x3_supports applied against ground, now against the seat.  s3, sv3: the seat's z, tilt_x,
@@ -84,14 +98,8 @@ static inline void gmh_seat_in_carrier(const double *s, const double *sv, double
 static inline void gmh_support_at_seat(const double *KC, const int *at, const double *s3, const double *sv3,
                                        double cs, double sn, double w_c, const double *q, const double *v,
                                        double *f, double *F3, double *pe, double *pd, int energy) {
-    double t[6], qs[3], qsv[3];
-    gmh_seat_in_carrier(s3 + 1, sv3 + 1, cs, sn, w_c, t);
-    qs[0] = s3[0];
-    qs[1] = t[0];
-    qs[2] = t[1];
-    qsv[0] = sv3[0];
-    qsv[1] = t[2];
-    qsv[2] = t[3];
+    double qs[3], qsv[3];
+    gmh_seat3_in_carrier(s3, sv3, cs, sn, w_c, qs, qsv);
     const double *K = KC, *C = KC + 9;
     double g[3];
     for (int r = 0; r < 3; r++) {
@@ -114,6 +122,17 @@ static inline void gmh_support_at_seat(const double *KC, const int *at, const do
     F3[0] += g[0];
     F3[1] -= sn * g[2] - cs * g[1];
     F3[2] -= -(sn * g[1]) - cs * g[2];
+}
+
+/* The seat's share in the member's recorded axial support force (axial_support_force_N): x3_station
+ * records the supports' z row against ground, -(K q + C v)_z; against the seat the member gains
+ * (K qs + C qs')_z (gmh_support_at_seat's force on its z), returned here for the record. */
+static inline double gmh_seat_axial_record(const double *KC, const double *s3, const double *sv3, double cs,
+                                           double sn, double w_c) {
+    double qs[3], qsv[3], f = 0.0;
+    gmh_seat3_in_carrier(s3, sv3, cs, sn, w_c, qs, qsv);
+    for (int c = 0; c < 3; c++) f += KC[c] * qs[c] + KC[9 + c] * qsv[c];
+    return f;
 }
 
 /* gm_kernel.c's radial_bearing with the housing's side at the seat: the body at d (carrier axes,
@@ -320,6 +339,19 @@ static inline void gmh_ring_bolts_seat3(const gmr_arrays_t *xr, const double *q3
         *pd += p;
         *pext += w_c * turn;
     }
+}
+
+/* The bolts' axial dampers' seat share in the ring's recorded axial support force: gmo_bolt_dampers
+ * records their rigid share against ground, -sum_b c_ax (z' - R tau_b'); against the seat each damper
+ * acts on u - u_s, so the ring gains sum_b c_ax u_s,b, u_s,b = z_s' - R tau_sb' (gmh_ring_bolts_seat3's
+ * -dFa on the ring's z; sv3: the seat's rates, housing axes). */
+static inline double gmh_ring_bolts_seat3_axial_record(const gmr_arrays_t *xr, const double *sv3) {
+    double f = 0.0;
+    for (int b = 0; b < xr->ns; b++) {
+        double tsv = -xr->sup_sin[b] * sv3[1] + xr->sup_cos[b] * sv3[2];
+        f += xr->c_ax * (sv3[0] - xr->R * tsv);
+    }
+    return f;
 }
 
 /* Bolt b's housing end (h_r, h_t) [m] at its angle on per-bolt seats: its rows (gmh_bolts, S bolts)

@@ -1386,6 +1386,13 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
              * record is the bolts' rigid equivalent's, x3_station) */
             if (x3 && out3 && xr->ns && gmo_damped(xr)) rec3[GM3_R_PER_PLANET * n + 2 * (n + 3) + GM_RING] += ring_fz_damp;
         }
+        /* a ring seat of six directions: the record reads the ring's supports against the seat, not
+         * ground (the rigid(-equivalent) block's share and the bolts' dampers', as the dynamics) */
+        if (j == GM_RING && x3 && out3 && six && (xh->seated[GM_RING] & GMH_SEATED_3D) && !x3_axial_play(x3->g, GM_RING))
+            rec3[GM3_R_PER_PLANET * n + 2 * (n + 3) + GM_RING] +=
+                gmh_seat_axial_record(gmh_support3(xh) + GMH_SUPPORT3_MEMBER * GM_RING, hs3 + 3 * GM_RING,
+                                      hsv3 + 3 * GM_RING, cs, sn, w_c) +
+                (xr && xr->ns && gmo_damped(xr) ? gmh_ring_bolts_seat3_axial_record(xr, hsv3 + 3 * GM_RING) : 0.0);
         double s = 0.0;
         if (d->MODE[j] == MODE_COUPLED) {
             double twist = tref[j] - q[3 * j + 2];
