@@ -100,3 +100,76 @@ def test_the_fmu_alone_matches_the_3d_simulator_with_the_elastic_ring_on_the_hou
     # velocities, 2.6e-9 since calls resume the step sequence (gm_kernel.c tail_mark) -- held to 1e-8;
     # the housing is not ground (far beyond the tolerance)
     assert_series_match(res, names, ours, ground, tolerance=lambda g: 1e-8 if g == "3-D" else 1e-9)
+
+# -- a ring seat in z and tilts (issue 25; docs/elastic-ring.md "The ring's seat in z and tilts") -------------
+
+# the same bolts with their axial and tilting dampers (the recorded axial support force takes the seat's rate)
+ELASTIC_DAMPED = {**ELASTIC, "elastic_ring.support_axial_damping_N_s_per_m": 2e3,
+                  "elastic_ring.support_tilting_damping_Nm_s_per_rad": 2.0}
+
+
+def seat3_housing():
+    """hand_housing with three coordinates more, the ring seat's z, tilt_x, tilt_y (6 kg, 0.2 kg m^2 on
+    2e9 N/m, 5e8 N m/rad), coupled to the seat's x, y, x by 0.1 of their springs' geometric mean, so that
+    the spur set's in-plane load moves them and through the bolts the ring's z and tilts."""
+    from fmu_gearbox.physics.superelement import SuperElement
+
+    se = hand_housing()
+    n = se.mass.shape[0]
+    M, K = np.zeros((n + 3, n + 3)), np.zeros((n + 3, n + 3))
+    M[:n, :n], K[:n, :n] = se.mass, se.stiffness
+    M[n:, n:] = np.diag([6.0, 0.2, 0.2])
+    K[n:, n:] = np.diag([2e9, 5e8, 5e8])
+    for extra, seat in ((n, 0), (n + 1, 1), (n + 2, 0)):
+        K[extra, seat] = K[seat, extra] = 0.1 * np.sqrt(K[seat, seat] * K[extra, extra])
+    assert np.linalg.eigvalsh(K).min() > 0.0
+    return SuperElement(M, K, se.seats, seats_out_of_plane={"ring": (n, n + 1, n + 2)},
+                        description="hand-made housing, the ring's seat in z and tilts too")
+
+
+@pytest.fixture(scope="module")
+def seat3_fmu(fmu_store, tmp_path_factory):
+    path = tmp_path_factory.mktemp("ring_seat3") / "seat3_housing.npz"
+    save_superelement(path, seat3_housing())
+    return fmu_store.get(fmu_spec(PRESET, ELASTIC_DAMPED, three_d=True, housing=path))
+
+
+def _seat3_outputs(n, modes):
+    return {"mesh": [f"{m}[{i}].force" for m in ("sun_planet", "ring_planet") for i in range(1, n + 1)],
+            "ring z": ["ring.z"], "ring tilts": ["ring.tilt_1", "ring.tilt_2"],
+            "ring axial": ["ring.axial_bearing_force"],
+            "modal": [f"housing.modal_coordinate[{k}]" for k in range(1, modes + 1)]}
+
+
+def _seat3_simulator_series(housing):
+    sim, inputs = held_ring_simulator(load_gearset(PRESET, ELASTIC_DAMPED), _start_values(), housing=housing)
+    rows = {k: [] for k in ("mesh", "ring z", "ring tilts", "ring axial", "modal")}
+    for k in range(round(STOP_S / STEP_S) + 1):
+        out = sim.outputs() if k == 0 else sim.advance(STEP_S, inputs)
+        rows["mesh"].append(np.r_[out["f_sun"], out["f_ring"]])
+        oop = out["out_of_plane_q"]
+        rows["ring z"].append(oop[3:4])
+        rows["ring tilts"].append(oop[4:6])
+        rows["ring axial"].append(out["axial_support_force_N"][1:2])
+        if housing is not None:
+            rows["modal"].append(np.asarray(out["housing_modal_q"]))
+    return {k: np.array(r) for k, r in rows.items() if r}, sim
+
+
+def test_the_fmu_alone_matches_the_simulator_on_a_ring_seat_in_z_and_tilts(seat3_fmu, tmp_path):
+    """The housing's ring seat in z and tilts (its three more coordinates coupled to the seat's x, y), the
+    bolts damped in and out of the plane: the FMU's mesh forces, the ring's z, tilts and recorded axial
+    support force and every housing modal coordinate equal the Simulator's at each communication point
+    (1e-9 of each group's largest value, the tolerance of the test above); on the five-coordinate housing
+    (seat without z, tilts) the ring's z, tilts and axial force differ from it far beyond that."""
+    ours, sim = _seat3_simulator_series(seat3_housing())
+    names = _seat3_outputs(load_gearset(PRESET).planets, sim.housing_modes.n_modes)
+    res = simulate_isolated(seat3_fmu, tmp_path, stop_time=STOP_S, output_interval=STEP_S,
+                            start_values=_start_values(), output=[x for group in names.values() for x in group])
+    flat, _ = _seat3_simulator_series(hand_housing())
+    # another housing: its modes are not these; the mesh forces move by only 1.6e-5 of theirs on the spur
+    # set (a margin of 1.6 over the control's 1e-5), so the control is the ring's z, tilts and axial force
+    # (the seat alone moves them: on the flat housing they stay at round-off)
+    for group in ("modal", "mesh"):
+        flat.pop(group)
+    assert_series_match(res, names, ours, flat, tolerance=lambda g: 1e-9)
