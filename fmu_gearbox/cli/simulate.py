@@ -592,8 +592,11 @@ def print_summary(out: dict) -> None:
     if "unavailable" in s["power"]:
         print(f"power balance: n/a ({s['power']['unavailable']})")
     else:
-        print(f"power balance error {fmt(s['power_balance_error'])} (of the input work "
-              f"{fmt(s['power']['input_work_J'])} J)")
+        p = s["power"]
+        basis = p.get("power_balance_basis") or "input work"
+        reference = p.get("power_balance_reference_J", p["input_work_J"])
+        print(f"power balance error {fmt(s['power_balance_error'])} (of the {basis} {fmt(reference)} J"
+              + (f"; input work {fmt(p['input_work_J'])} J" if basis != "input work" else "") + ")")
     if "three_d" in s:
         _print_three_d(s["three_d"], n)
     if "elastic_ring" in s:
@@ -678,13 +681,23 @@ def _print_three_d(t: dict, n: int) -> None:
     print_table(rows, ("bearings", "station A max N", "station B max N", "axial mean N", "axial max N"))
 
 
-# |power balance error| above this share of the input work: the steps do not resolve the run (its
-# impacts, its contact changes) and its statistics are not to be trusted; resolved runs of the
-# presets stay below 1e-3 (docs/dynamics.md)
+# |power balance error| above this share of the balance's reference (the input work; the largest other
+# energy flow when the input work vanishes against it: results.balance_error): the steps do not resolve
+# the run (its impacts, its contact changes) and its statistics are not to be trusted; resolved runs of
+# the presets stay below 1e-3 (docs/dynamics.md)
 POWER_BALANCE_WARNING = 0.05
 
 
-def _warn_unresolved(summary: dict, args) -> None:
+def _finer_steps_advice(args, run_doc: dict | None) -> str:
+    """The option that refines this run's step: the --max-omega-h bound when it, not the steps per mesh,
+    set the step (a stiff support: then more steps per mesh change nothing)."""
+    if run_doc and run_doc.get("steps_per_mesh_period", 0.0) > 1.01 * args.steps_per_mesh:
+        return (f"a smaller --max-omega-h (now {args.max_omega_h:g}; it sets the step here, "
+                f"{run_doc['steps_per_mesh_period']:.4g} steps per mesh)")
+    return f"a larger --steps-per-mesh (now {args.steps_per_mesh})"
+
+
+def _warn_unresolved(summary: dict, args, run_doc: dict | None = None) -> None:
     err = summary.get("power_balance_error")
     if err is None or not abs(err) > POWER_BALANCE_WARNING:
         return
@@ -693,8 +706,9 @@ def _warn_unresolved(summary: dict, args) -> None:
              (("separation_fraction", "the teeth separate"), ("back_side_fraction", "touch on their back sides"))
              if contact.get(key)]
     why = f" ({' and '.join(parts)} of the time)" if parts else ""
-    print(f"warning: the power balance misses by {100 * abs(err):.3g} % of the input work{why}: the steps do "
-          f"not resolve this run; rerun with a larger --steps-per-mesh (now {args.steps_per_mesh}) or check the "
+    basis = summary.get("power", {}).get("power_balance_basis") or "input work"
+    print(f"warning: the power balance misses by {100 * abs(err):.3g} % of the {basis}{why}: the steps do "
+          f"not resolve this run; rerun with {_finer_steps_advice(args, run_doc)} or check the "
           f"input", file=sys.stderr)
 
 
@@ -708,7 +722,7 @@ def run(args) -> int:
         return 1
     if args.out:
         write_npz(args.out, out)
-    _warn_unresolved(out["summary"], args)
+    _warn_unresolved(out["summary"], args, out["run"])
     if args.json:
         doc = dict(out["summary"])
         doc["run"] = out["run"]

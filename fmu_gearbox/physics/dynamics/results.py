@@ -23,6 +23,51 @@ import numpy as np
 
 from . import layout as L
 
+
+# the terms a power balance may be measured against, in the order a tie is settled
+_BALANCE_BASES = ("external work", "stiffness-variation work", "dissipated work", "stored energy change")
+# the input work is the balance's reference unless it is below this share of the largest other flow: a
+# resolved run closes to 1e-5 of its flows or better (docs/dynamics.md), which then reads at most 1 %
+# of the input work, under the 5 % warning (cli/simulate.py POWER_BALANCE_WARNING); a run with more
+# input work than that keeps the familiar figure (a hammering run's 66 J in against 6 kJ dissipated
+# is still judged on its 66 J: tests/cli/test_guard_rails.py)
+VANISHING_INPUT_SHARE = 1e-3
+
+
+def balance_error(w_in: float, w_ext: float, w_param: float, w_diss: float, d_e: float) -> dict:
+    """The power balance's residual W_ext + W_param - W_diss - dE [J] relative to the input work W_in, or,
+    when W_in is below VANISHING_INPUT_SHARE of the largest of |W_ext|, |W_param|, W_diss, |dE|, relative
+    to that largest flow.  Relative to the input work alone it read -5.55 (or -1.7e9) on runs with almost
+    no shaft work whose energy still moves (misaligned bores rattling an unloaded stage: 2e-13 J in
+    against 4 J dissipated and stored), a ratio over a vanishing denominator, not a measure of the
+    steps.  No shaft work at all (W_in = 0): no balance (nan), as before.  Returns the error, its basis
+    (the term it is relative to), that term's size [J] and the residual [J]."""
+    residual = w_ext + w_param - w_diss - d_e
+    if not w_in > 0.0:
+        return {"power_balance_error": math.nan, "power_balance_basis": None, "power_balance_reference_J": 0.0,
+                "power_balance_residual_J": residual}
+    others = (abs(w_ext), abs(w_param), w_diss, abs(d_e))
+    at = max(range(len(others)), key=lambda i: (others[i], -i))
+    if w_in >= VANISHING_INPUT_SHARE * others[at]:
+        basis, reference = "input work", w_in
+    else:
+        basis, reference = _BALANCE_BASES[at], others[at]
+    return {"power_balance_error": residual / reference, "power_balance_basis": basis,
+            "power_balance_reference_J": reference, "power_balance_residual_J": residual}
+
+
+def balance_note(power: dict) -> str | None:
+    """Why the balance is not relative to the input work (None when it is): the summary says so."""
+    basis = power.get("power_balance_basis")
+    if basis is None:
+        return "no shaft work into the stage over the window (no load torque?): no power balance"
+    if basis == "input work":
+        return None
+    return (f"little shaft work into the stage ({power['input_work_J']:.3g} J) against the {basis} "
+            f"({power['power_balance_reference_J']:.3g} J): the power balance "
+            f"error is relative to the {basis}")
+
+
 FORCE_KEYS = ("f_sun", "f_sun_back", "f_ring", "f_ring_back")
 
 
@@ -488,10 +533,9 @@ class RunResult:
         p_member = shaft * speed
         w_member = _trapz(p_member, t, axis=0)
         w_in = float(np.sum(w_member[w_member > 0]))
-        err = (w_ext + w_param - w_d - d_e) / w_in if w_in > 0 else float("nan")
         return {"input_work_J": w_in, "external_work_J": float(w_ext), "dissipated_J": float(w_d),
-                "parametric_work_J": w_param,
-                "stored_energy_change_J": float(d_e), "power_balance_error": float(err),
+                "parametric_work_J": w_param, "stored_energy_change_J": float(d_e),
+                **balance_error(w_in, float(w_ext), w_param, float(w_d), float(d_e)),
                 "member_work_J": dict(zip(L.CENTRAL, w_member.tolist()))}
 
     def bearing_forces(self) -> dict:
@@ -552,8 +596,9 @@ class RunResult:
             n = self.n_planets
             lsc_doc.update({"sun_planet": [math.nan] * n, "ring_planet": [math.nan] * n, "overall": math.nan,
                             "unavailable": why})
-        if not math.isfinite(pb["power_balance_error"]):
-            pb["unavailable"] = "no shaft work into the stage over the window (no load torque?): no power balance"
+        note = balance_note(pb)
+        if note:
+            pb["unavailable" if pb["power_balance_basis"] is None else "note"] = note
         forces = self.mesh_force()
         return {"lsc": lsc_doc,
                 "mesh_force_N": {k: v for k, v in forces.items() if not k.endswith("back")},

@@ -22,6 +22,7 @@ import numpy as np
 
 from . import housing_data
 from . import layout as L
+from .results import balance_error, balance_note
 
 
 def _peak_share(values: dict, mesh: str) -> list[float]:
@@ -66,12 +67,14 @@ def streaming_summary(sim) -> dict:
     w_member = [v["w_member_carrier"], v["w_member_ring"], v["w_member_sun"]]
     w_in = float(sum(w for w in w_member if w > 0))
     d_e = energy_end - v["e_first"]
-    err = (v["w_ext"] + v["w_param"] - v["w_diss"] - d_e) / w_in if w_in > 0 else math.nan
     power = {"input_work_J": w_in, "external_work_J": v["w_ext"], "dissipated_J": v["w_diss"],
-             "parametric_work_J": v["w_param"], "stored_energy_change_J": d_e, "power_balance_error": err,
+             "parametric_work_J": v["w_param"], "stored_energy_change_J": d_e,
+             **balance_error(w_in, float(v["w_ext"]), float(v["w_param"]), float(v["w_diss"]), float(d_e)),
              "member_work_J": dict(zip(L.CENTRAL, w_member))}
-    if not math.isfinite(err):
-        power["unavailable"] = "no shaft work into the stage over the window (no load torque?): no power balance"
+    err = power["power_balance_error"]
+    note = balance_note(power)
+    if note:   # the same rule and words as the rows' summary (results.RunResult.summary)
+        power["unavailable" if power["power_balance_basis"] is None else "note"] = note
 
     bearing = {m: math.sqrt(max(v[f"bearing_sq_{m}"], 0.0)) for m in L.CENTRAL}
     bearing["planet"] = np.sqrt(np.maximum(v["bearing_sq_planet"], 0.0)).tolist()
