@@ -81,9 +81,9 @@ def test_an_unloaded_misaligned_run_gets_a_sane_balance_and_no_warning(capsys):
 
 
 def test_an_unresolved_unloaded_run_is_warned_about_with_the_option_that_sets_its_step(capsys):
-    """The carrier's tilted bore rattles an unloaded stage at 1000 rpm: its impacts are not resolved
-    (the residual jumps by hundreds of J at them and is flat between; 558 J in, the balance misses by
-    3.7 kJ), the step is set by --max-omega-h (1448 steps per mesh against the 64 asked), so the warning
+    """The carrier's tilted bore rattles an unloaded stage at 1000 rpm: the contact-gated tilting mesh
+    spring's energy jumps by hundreds of J at each touch (docs/guard-rails.md; 558 J in, the balance
+    misses by 3.7 kJ), the step is set by --max-omega-h (1448 steps per mesh against the 64 asked), so the warning
     names that option, and the basis."""
     doc, err = _simulate(capsys, "--speed-rpm", "1000", "--duration", "0.01",
                          "--set", "three_d.carrier.bore_tilt_y_urad=-400")
