@@ -66,7 +66,9 @@ def energy_record(rows: np.ndarray, scalars: int) -> tuple[np.ndarray, np.ndarra
 
 def balance_residual_J(power: dict) -> float:
     """The run summary's energy balance, unnormalised [J]: shaft (external) work + parametric
-    work - dissipation - change of stored energy (its power_balance_error times the input work)."""
+    work - dissipation - change of stored energy (its power_balance_error times its basis: the input
+    work, or the largest flow where the input work is below 1e-3 of it; the summary's
+    power_balance_residual_J)."""
     return (power["external_work_J"] + power["parametric_work_J"] - power["dissipated_J"]
             - power["stored_energy_change_J"])
 
