@@ -73,6 +73,17 @@ def balance_residual_J(power: dict) -> float:
             - power["stored_energy_change_J"])
 
 
+def disturbance_residual(power: dict, disturbance_J: float, damped: bool) -> float:
+    """The balance's residual as a share of the disturbance's energy, after checking that the run
+    really moved that energy: dissipated a third of it when damped, else stored or released a third
+    (a residual of a run that did nothing would prove nothing)."""
+    if damped:
+        assert power["dissipated_J"] > 0.3 * disturbance_J
+    else:
+        assert abs(power["stored_energy_change_J"]) > 0.3 * disturbance_J
+    return abs(balance_residual_J(power)) / disturbance_J
+
+
 def housing_disturbed_run(sim, periods: int = 3, nudge=None, seed: int = 1, scale: float = 2e-6):
     """(the run summary's power, the disturbance's energy [J]) of ``sim`` run ``periods`` mesh
     periods from its static start with its housing's modal coordinates displaced by a seeded normal

@@ -25,7 +25,7 @@ from fmu_gearbox.physics.superelement import SuperElement, save_superelement
 
 from ..cli.test_cli import to_toml as toml_of
 from .cli_helpers import run as run_cli
-from .dynamics_helpers import balance_residual_J, housing_disturbed_run
+from .dynamics_helpers import balance_residual_J, disturbance_residual, housing_disturbed_run
 from .test_elastic_ring_3d_bolts import bolted_doc
 from .test_elastic_ring_bolt_seats import flange_housing
 from .test_elastic_ring_housing import ring_doc, scaled, smooth_waves
@@ -164,11 +164,7 @@ def test_energy_balance_with_ring_housing_and_3d_coordinates_struck(case, dampin
             state[ring_q] += np.random.default_rng(3).normal(size=cr) * 1e-7
 
         p, disturbance = housing_disturbed_run(sim, periods=2, nudge=strike)
-        residuals.append(abs(balance_residual_J(p)) / disturbance)
-        if damping:
-            assert p["dissipated_J"] > 0.3 * disturbance
-        else:
-            assert abs(p["stored_energy_change_J"]) > 0.3 * disturbance
+        residuals.append(disturbance_residual(p, disturbance, damping))
     assert residuals[1] < 1e-4 and residuals[0] / residuals[1] > 3.0, residuals
 
 

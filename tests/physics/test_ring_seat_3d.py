@@ -20,7 +20,7 @@ from fmu_gearbox.physics.model3d import index3d, stage3d
 from fmu_gearbox.physics.params import load_gearset
 from fmu_gearbox.physics.superelement import SuperElement
 
-from .dynamics_helpers import balance_residual_J, housing_disturbed_run
+from .dynamics_helpers import disturbance_residual, housing_disturbed_run
 from .test_elastic_ring_3d_bolts import K_AX, bolted_doc
 from .test_elastic_ring_bolt_seats import flange_housing
 from .test_elastic_ring_housing import smooth_waves
@@ -272,11 +272,7 @@ def test_energy_balance_with_the_ring_seat_moving_in_z_and_tilt(case, damping):
 
         p, disturbance = housing_disturbed_run(sim, periods=2, nudge=strike)
         disturbance += 0.5 * float(np.sum((omega_o * delta_o) ** 2))
-        residuals.append(abs(balance_residual_J(p)) / disturbance)
-        if damping:
-            assert p["dissipated_J"] > 0.3 * disturbance
-        else:
-            assert abs(p["stored_energy_change_J"]) > 0.3 * disturbance
+        residuals.append(disturbance_residual(p, disturbance, damping))
     assert residuals[1] < 1e-4 and residuals[0] / residuals[1] > 3.0, residuals
 
 
