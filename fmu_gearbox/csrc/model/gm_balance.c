@@ -401,23 +401,9 @@ GM_API void gm_balance_model_dense(const gm_balance_model *h, int n, int m, cons
  * theta_w s_i (gm_kernel.c x3_slices, x3_slice_tilt; docs/three-d-dynamics.md "Face-sliced
  * meshes"), c the flank's centre compression the record carries.  The balance's saltations need
  * each d_i (physics/steady/saltation.py); the record has only the flank's sums, so the tilt and
- * the half difference are formed here from the same rows.  The few lines of the kernel's static
- * helpers (oop_dot, x3_wobble) are repeated: gm_kernel.c keeps them file-local. */
+ * the half difference are formed here from the same rows, with the kernel's own projections
+ * (gm_internal.h gm3_oop_dot, gm3_wobble). */
 #define SLICE_INV_TWO_PI (1.0 / (2.0 * 3.14159265358979323846))   /* as gm_kernel.c's INV_TWO_PI */
-
-static double slice_dot(const double *row, const double *q, int gat, int pat) {
-    return row[0] * q[gat] + row[1] * q[gat + 1] + row[2] * q[gat + 2] + row[3] * q[pat] + row[4] * q[pat + 1]
-           + row[5] * q[pat + 2];
-}
-
-/* body b's runout tilt (its theta_1, theta_2 components) at q: the kernel's x3_wobble */
-static void slice_wobble(const gm_three_d *g, const double *q, int b, double *e) {
-    const double *w = g->wobble + 2 * b;
-    if (w[0] == 0.0) { e[0] = e[1] = 0.0; return; }
-    double phi = b < 3 ? q[3 * b + 2] - q[2] : q[GM_N_CENTRAL_DOF + 3 * (b - 3) + 2];
-    e[0] = w[0] * cos(phi + w[1]);
-    e[1] = w[0] * sin(phi + w[1]);
-}
 
 GM_API int gm_balance_model_slices(const gm_balance_model *h, int m, const double *P, const double *PL,
                                    const double *KT, const double *ET, int K, const double *Q, const double *V,
@@ -453,16 +439,16 @@ GM_API int gm_balance_model_slices(const gm_balance_model *h, int m, const doubl
                 for (int fl = 0; fl < 2; fl++) {
                     const int i = 4 * k + 2 * mesh + fl;
                     const double *trow = g->tilt_row + (size_t)i * GM3_ROW;
-                    double th = slice_dot(trow, q, gat, pat);
+                    double th = gm3_oop_dot(trow, q, gat, pat);
                     if (g->n_tilt_offset) th += g->tilt_offset[i];
                     if (g->n_wobble) {
                         double eg[2], ep[2];
-                        slice_wobble(g, q, mesh == 0 ? GM_SUN : GM_RING, eg);
-                        slice_wobble(g, q, 3 + k, ep);
+                        gm3_wobble(g, q, mesh == 0 ? GM_SUN : GM_RING, eg);
+                        gm3_wobble(g, q, 3 + k, ep);
                         th += trow[1] * eg[0] + trow[2] * eg[1] + trow[4] * ep[0] + trow[5] * ep[1];
                     }
                     out[4 * i] = th;
-                    out[4 * i + 1] = g->double_helical ? slice_dot(g->dh_row + (size_t)i * GM3_ROW, q, gat, pat) : 0.0;
+                    out[4 * i + 1] = g->double_helical ? gm3_oop_dot(g->dh_row + (size_t)i * GM3_ROW, q, gat, pat) : 0.0;
                     out[4 * i + 2] = kf[2 * mesh + fl];
                     out[4 * i + 3] = fl == 0 ? ev : -ev;
                 }

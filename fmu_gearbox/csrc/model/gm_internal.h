@@ -4,6 +4,7 @@
 
 #include <math.h>
 
+#include "gm_layout.h"
 #include "gm_model.h"
 
 /* Append a line to an error buffer (lines separated by '\n'). */
@@ -89,6 +90,23 @@ typedef struct {
     int slices;
     double slice_s[2][GM3_MAX_SLICES];
 } gm3_arrays_t;
+
+/* row . (the gear's, planet's three out-of-plane coordinates of x at gear_at, planet_at): a 3-D mesh
+ * row's projection (the kernel's lines of action, tilts and half differences; the balance's slices) */
+static inline double gm3_oop_dot(const double *row, const double *x, int gear_at, int planet_at) {
+    return row[0] * x[gear_at] + row[1] * x[gear_at + 1] + row[2] * x[gear_at + 2] + row[3] * x[planet_at]
+           + row[4] * x[planet_at + 1] + row[5] * x[planet_at + 2];
+}
+
+/* body b's runout tilt (its theta_1, theta_2 components) at q: the amplitude and phase of g->wobble
+ * turning with the body (the kernel's x3_wobble, the balance's slices) */
+static inline void gm3_wobble(const gm_three_d *g, const double *q, int b, double *e) {
+    const double *w = g->wobble + 2 * b;
+    if (w[0] == 0.0) { e[0] = e[1] = 0.0; return; }
+    double phi = b < 3 ? q[3 * b + 2] - q[2] : q[GM_N_CENTRAL_DOF + 3 * (b - 3) + 2];
+    e[0] = w[0] * cos(phi + w[1]);
+    e[1] = w[0] * sin(phi + w[1]);
+}
 /* Recorded values of the 3-D model after the planar ones: per planet blocks of N (axial mesh force
  * on the planet sun mesh, ring mesh [N]; tilting mesh moment sun, ring [N m]; face-load factor of
  * the loaded flank sun, ring), then per body blocks of N + 3 (carrier, ring, sun, planets: support

@@ -80,8 +80,7 @@ static inline void radial_bearing(const double *Cj, double cs, double sn, double
 
 /* row . (values of the gear's and the planet's out-of-plane coordinates) */
 static inline double oop_dot(const double *row, const double *x, int gear_at, int planet_at) {
-    return row[0] * x[gear_at] + row[1] * x[gear_at + 1] + row[2] * x[gear_at + 2] + row[3] * x[planet_at]
-           + row[4] * x[planet_at + 1] + row[5] * x[planet_at + 2];
+    return gm3_oop_dot(row, x, gear_at, planet_at);
 }
 
 static inline void oop_add(const double *row, double f, double *acc, int gear_at, int planet_at) {
@@ -117,11 +116,7 @@ static inline double x3_flank(const gm_arrays_t *d, const double *x, int k, int 
  * meshes see in addition to the body's own (e[0..1], its theta_1, theta_2 components).  Like the
  * planar runout it enters the compressions, not their rates. */
 static inline void x3_wobble(const gm_arrays_t *d, const double *q, int b, double *e) {
-    const double *w = d->x3->g->wobble + 2 * b;
-    if (w[0] == 0.0) { e[0] = e[1] = 0.0; return; }
-    double phi = b < 3 ? q[3 * b + 2] - q[2] : q[GM_N_CENTRAL_DOF + 3 * (b - 3) + 2];
-    e[0] = w[0] * cos(phi + w[1]);
-    e[1] = w[0] * sin(phi + w[1]);
+    gm3_wobble(d->x3->g, q, b, e);
 }
 
 /* row . the runout tilts of the gear and planet k (0 without runout data) */
@@ -1179,8 +1174,8 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 fk4[3] = sl ? S3[3].spring : kb * pen;
             }
         }
-        if (has_te) {
-            /* The profile error's power.  A flank's potential 1/2 k c^2 (per slice when sliced) depends on
+        if (has_te && energy) {
+            /* The profile error's power (a record entry: summed only where the energy is, as pe, pd).  A flank's potential 1/2 k c^2 (per slice when sliced) depends on
              * the mesh clock tau through e(tau) as well as through k(tau): the law takes both as prescribed
              * (no reaction on the spins), so the error's rate does work from outside the equations,
              * dV/de e' = -F_k e' on the drive flank (c = delta - e - b) and +F_k e' on the back flank
