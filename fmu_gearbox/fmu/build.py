@@ -62,9 +62,7 @@ def wrapper_note() -> str:
 def failed_win64_checks() -> list[str]:
     """The notes of this process's builds whose win64 binary was built but failed its run under
     wine (so left out): a sign of a miscompilation or a platform difference, not of a missing tool."""
-    from .package import FAILED_CHECK
-
-    return sorted({note for b in _NATIVE_BUILT for note in b.notes if FAILED_CHECK in note})
+    return sorted({b.win64_failed for b in _NATIVE_BUILT if b.win64_failed})
 
 
 def _native_summary() -> str:

@@ -69,10 +69,6 @@ FMI_VERSIONS = (2, 3)
 # fl_state.c, FMU state, knows no FMI type and is compiled alike for both).
 LAYER_OF = {2: ("fmi/fl_layer.c", "fmi/fl_state.c"), 3: ("fmi/fl_layer3.c", "fmi/fl_state.c")}
 # Where a platform's binary goes (FMI 2.0: section 2.3; FMI 3.0: platform tuples, section 2.5.1.1).
-# marks a win64 binary that was built and failed its run under wine (not a missing tool): `build`
-# warns about it on stderr
-FAILED_CHECK = "it failed its check: "
-
 BINARY_DIR = {2: {"linux64": "linux64", "win64": "win64"}, 3: {"linux64": "x86_64-linux", "win64": "x86_64-windows"}}
 LOG_CATEGORIES = (
     ("logEvents", "what the model reports as it runs (debug logging)"),
@@ -98,6 +94,7 @@ class Built:
     notes: tuple[str, ...]
     glibc: str | None      # the oldest glibc the linux64 binary runs with (None: unknown)
     win64: bool            # the FMU carries a win64 binary
+    win64_failed: str | None = None   # its note when a win64 binary was built, ran and failed its check
 
 
 # -- checks -----------------------------------------------------------------------------------
@@ -594,7 +591,7 @@ def build(spec: FmuSpec, out_dir: Path, fmi_version: int = 2, validate: bool = T
     entries.update({f"sources/{k}": v for k, v in sources.items()})
     entries[f"sources/{BUILD_DESCRIPTION}"] = build_description(spec, c_files)
     entries.update({f"resources/{k}": v for k, v in resources.items()})
-    notes, glibc, has_win64 = [], None, False
+    notes, glibc, has_win64, win64_failed = [], None, False, None
     with tempfile.TemporaryDirectory(prefix="fmu_gearbox_native_") as tmp:
         src = Path(tmp) / "sources"
         src.mkdir()
@@ -620,7 +617,9 @@ def build(spec: FmuSpec, out_dir: Path, fmi_version: int = 2, validate: bool = T
                 notes.append(f"{win.note}; {check.note}")
                 has_win64 = True
             else:
-                notes.append(f"win64 left out: {FAILED_CHECK if check.ran else ''}{check.note}")
+                notes.append(f"win64 left out: {'it failed its check: ' if check.ran else ''}{check.note}")
+                if check.ran:
+                    win64_failed = notes[-1]
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{spec.model_identifier}.fmu"
@@ -629,4 +628,4 @@ def build(spec: FmuSpec, out_dir: Path, fmi_version: int = 2, validate: bool = T
     if problems:
         path.unlink()   # an invalid FMU must not be picked up as built
         raise ModelError(f"{path}: fmpy validation found {len(problems)} problem(s):\n" + "\n".join(problems))
-    return Built(path, guid, tuple(notes), glibc, has_win64)
+    return Built(path, guid, tuple(notes), glibc, has_win64, win64_failed)

@@ -97,6 +97,16 @@ def test_without_wine_the_build_leaves_win64_out_and_says_so(monkeypatch, tmp_pa
     built = package.build(probe.fmu_spec(), tmp_path)
     assert not [n for n in zipfile.ZipFile(built.path).namelist() if n.startswith("binaries/win64")]
     assert built.notes[1] == "win64 left out: no wine to run it (Debian: wine64; `make win64` installs it)"
+    assert built.win64_failed is None             # no wine: nothing ran, nothing to warn about
+
+
+def test_a_win64_binary_that_ran_and_failed_is_named_for_the_warning(monkeypatch, tmp_path):
+    require_toolchain()
+    monkeypatch.setattr(crosscheck, "win64_against_linux64",
+                        lambda *a, **k: crosscheck.Check(False, "output x: win64 1.0 vs linux64 2.0"))
+    built = package.build(probe.fmu_spec(), tmp_path)
+    assert built.win64_failed == "win64 left out: it failed its check: output x: win64 1.0 vs linux64 2.0"
+    assert built.notes[1] == built.win64_failed
 
 
 # -- FMI 3.0: the same DLL check, with the FMI 3.0 host ---------------------------------------------
