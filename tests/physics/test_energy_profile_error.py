@@ -21,7 +21,7 @@ import pytest
 
 from fmu_gearbox.physics.dynamics import SimulationOptions, Simulator
 from fmu_gearbox.physics.dynamics import layout as L
-from fmu_gearbox.physics.dynamics.reference import _lookup
+from fmu_gearbox.physics.dynamics.reference import _cubic, _lookup
 from fmu_gearbox.physics.params import load_gearset
 
 
@@ -42,11 +42,11 @@ def _profile_error_work(res):
     clocks = (P[L.P_ZS] * (q[:, 8] - q[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (q[:, 5] - q[:, 2]) / (2 * math.pi))
     total = 0.0
     for tau, flanks, e_row, e_col in zip(clocks, res.compressions(), (L.E_SUN, L.E_RING), (L.L_GS, L.L_GR)):
-        e = _lookup(ET[e_row], tau[:, None] - PL[None, :, e_col])   # both flanks: the drive flank's clock
+        e = _lookup(ET[e_row], tau[:, None] - PL[None, :, e_col], _cubic(P, e_row, te=True))   # both flanks: the drive flank's clock
         for (comp, k_row, k_col), sign in zip(flanks, (-1.0, 1.0)):
             if comp is None:
                 continue
-            force = _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col]) * np.maximum(comp, 0.0)
+            force = _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col], _cubic(P, k_row)) * np.maximum(comp, 0.0)
             if k_row in (L.K_SUN_BACK, L.K_RING_BACK):
                 force = force * P[L.P_KB_S if k_row == L.K_SUN_BACK else L.P_KB_R]
             total += sign * np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(e, axis=0))

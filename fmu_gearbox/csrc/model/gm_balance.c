@@ -427,12 +427,12 @@ GM_API int gm_balance_model_slices(const gm_balance_model *h, int m, const doubl
             const double ts = tau_s - L[L_GS], tr = tau_r - L[L_GR];
             /* each flank's stiffness at its clock (sun A, sun B, ring A, ring B) and the static
              * TE's rate e' (te enters the drive flank's compression as -e, the back flank's as +e) */
-            const double kf[4] = {gm_lookup(KT + K_SUN * m, m, ts),
-                                  P[P_KB_S] * gm_lookup(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB]),
-                                  gm_lookup(KT + K_RING * m, m, tr),
-                                  P[P_KB_R] * gm_lookup(KT + K_RING_BACK * m, m, tau_r - L[L_GRB])};
-            const double ev_s = has_te ? gm_lookup_slope(ET + E_SUN * m, m, ts) * P[P_ZS] * phv_s * SLICE_INV_TWO_PI : 0.0;
-            const double ev_r = has_te ? -gm_lookup_slope(ET + E_RING * m, m, tr) * P[P_ZR] * phv_r * SLICE_INV_TWO_PI : 0.0;
+            const double kf[4] = {gm_table(KT + K_SUN * m, m, ts, gm_cubic(P, K_SUN)),
+                                  P[P_KB_S] * gm_table(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB], gm_cubic(P, K_SUN_BACK)),
+                                  gm_table(KT + K_RING * m, m, tr, gm_cubic(P, K_RING)),
+                                  P[P_KB_R] * gm_table(KT + K_RING_BACK * m, m, tau_r - L[L_GRB], gm_cubic(P, K_RING_BACK))};
+            const double ev_s = has_te ? gm_table_slope(ET + E_SUN * m, m, ts, gm_cubic(P, GM_CUBIC_E(E_SUN))) * P[P_ZS] * phv_s * SLICE_INV_TWO_PI : 0.0;
+            const double ev_r = has_te ? -gm_table_slope(ET + E_RING * m, m, tr, gm_cubic(P, GM_CUBIC_E(E_RING))) * P[P_ZR] * phv_r * SLICE_INV_TWO_PI : 0.0;
             for (int mesh = 0; mesh < 2; mesh++) {
                 const int gat = x3->nqp + 3 * (mesh == 0 ? GM_SUN : GM_RING);
                 const double ev = mesh == 0 ? ev_s : ev_r;

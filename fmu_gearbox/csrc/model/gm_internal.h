@@ -3,6 +3,7 @@
 #define GM_INTERNAL_H
 
 #include <math.h>
+#include <stdint.h>
 
 #include "gm_layout.h"
 #include "gm_model.h"
@@ -31,31 +32,78 @@ void gm_band_limit(double *row, int m, double width, double *scratch);
  * Returns their count, 0 for a table that is not stepped or has more than max / 2 jumps. */
 int gm_table_jumps(const double *row, int m, double jt[][2], int max);
 
-/* Periodic linear interpolation of a table of m samples over one cycle at tau [cycles]: the
- * stiffness and TE tables' lookup (the kernel's hot path and the run summary's; inline here so
- * both files compile it in place).  A non-finite tau (a state gone NaN or infinite) makes x NaN:
- * converting that to int is undefined (x86 gives INT_MIN, an index far outside the table, which
- * crashed fmi2DoStep before the kernel's non-finite check could report), so the index is clamped
- * into [0, m - 1] before the conversion and the NaN is carried by w to the result.  For a finite
- * tau the numbers are the same as before to the bit. */
-static inline double gm_lookup(const double *table, int m, double tau) {
+/* Periodic interpolation of a table of m samples over one cycle at tau [cycles]: the stiffness and
+ * TE tables' lookup (the kernel's hot path and the run summary's; inline here so every file
+ * compiles it in place).
+ *
+ * Linear for a table with kinks or steps of its own (a rectangular or trapezoidal wave, tip relief,
+ * a user's table: the interpolant is the model's law).  A table sampled from a trigonometric series
+ * (a Fourier wave, a profile error without tip relief: cubic = 1, P_CUBIC's bits) is read by the
+ * cubic through its four nearest samples (Catmull-Rom: continuous with its slope): the linear
+ * interpolant's kinks at every sample are a roughness at the m-th harmonic of the mesh, 2e-6 of a
+ * 45 % first-harmonic wave at m = 1024 -- a few hundredths of a newton on seed 000's 16 kN mesh,
+ * which set the accuracy floor of the steady state's peaks and of every comparison with it
+ * (docs/steady-state.md "Accuracy") -- the cubic's error is 2e-9 of it, and it has no kink.
+ *
+ * A non-finite tau (a state gone NaN or infinite) makes x NaN: converting that to int is undefined
+ * (x86 gives INT_MIN, an index far outside the table, which crashed fmi2DoStep before the kernel's
+ * non-finite check could report), so the index is clamped into [0, m - 1] before the conversion and
+ * the NaN is carried by w to the result. */
+static inline int gm_table_index(int m, double tau, double *w) {
     double x = (tau - floor(tau)) * m;
     double fi = floor(x);
-    double w = x - fi;
-    int i = fi >= 0.0 ? (fi < (double)m ? (int)fi : m - 1) : 0;   /* NaN compares false: 0 */
-    int j = i + 1;
-    if (j >= m) j = 0;
-    return table[i] + w * (table[j] - table[i]);
+    *w = x - fi;
+    return fi >= 0.0 ? (fi < (double)m ? (int)fi : m - 1) : 0;   /* NaN compares false: 0 */
 }
 
-/* The slope d/dtau [per cycle] of gm_lookup's interpolant at tau (the segment's; the same index). */
-static inline double gm_lookup_slope(const double *table, int m, double tau) {
-    double fi = floor((tau - floor(tau)) * m);
-    int i = fi >= 0.0 ? (fi < (double)m ? (int)fi : m - 1) : 0;
-    int j = i + 1;
-    if (j >= m) j = 0;
-    return (table[j] - table[i]) * m;
+/* The cubic's index: one floor of tau m (floor is a library call at the baseline x86-64 target
+ * the binaries are built for -- half the linear lookup's time went into its two; with one the
+ * cubic costs what the linear lookup did), the sample number modulo m by a mask (m a power of two,
+ * GM_TABLE_SAMPLES) or a remainder.  A non-finite tau: index 0, w NaN. */
+static inline int gm_table_index1(int m, double tau, double *w) {
+    double x = tau * m;
+    double fi = floor(x);
+    *w = x - fi;
+    if (!(fabs(fi) < 4e18)) { *w = x - x; return 0; }
+    int64_t k = (int64_t)fi;
+    if ((m & (m - 1)) == 0) return (int)(k & (m - 1));
+    k %= m;
+    return (int)(k < 0 ? k + m : k);
 }
+
+static inline double gm_table(const double *table, int m, double tau, int cubic) {
+    double w;
+    if (!cubic) {
+        int i = gm_table_index(m, tau, &w);
+        int j = i + 1 < m ? i + 1 : 0;
+        return table[i] + w * (table[j] - table[i]);
+    }
+    int i = gm_table_index1(m, tau, &w);
+    int j = i + 1 < m ? i + 1 : 0;
+    int h = i > 0 ? i - 1 : m - 1, l = j + 1 < m ? j + 1 : 0;
+    double p0 = table[h], p1 = table[i], p2 = table[j], p3 = table[l];
+    return p1 + 0.5 * w * ((p2 - p0) + w * ((2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) + w * (3.0 * (p1 - p2) + p3 - p0)));
+}
+
+/* The slope d/dtau [per cycle] of gm_table's interpolant at tau (the same segment). */
+static inline double gm_table_slope(const double *table, int m, double tau, int cubic) {
+    double w;
+    if (!cubic) {
+        int i = gm_table_index(m, tau, &w);
+        int j = i + 1 < m ? i + 1 : 0;
+        return (table[j] - table[i]) * m;
+    }
+    int i = gm_table_index1(m, tau, &w);
+    int j = i + 1 < m ? i + 1 : 0;
+    int h = i > 0 ? i - 1 : m - 1, l = j + 1 < m ? j + 1 : 0;
+    double p0 = table[h], p1 = table[i], p2 = table[j], p3 = table[l];
+    return (0.5 * (p2 - p0) + w * ((2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) + 1.5 * w * (3.0 * (p1 - p2) + p3 - p0))) * m;
+}
+
+/* Whether table `bit` of P_CUBIC's bits is read by the cubic: K_SUN .. K_RING_BACK are bits 0-3,
+ * E_SUN, E_RING bits 4, 5 (GM_CUBIC_E). */
+#define GM_CUBIC_E(e) (GM_NK + (e))
+static inline int gm_cubic(const double *P, int bit) { return ((int)P[P_CUBIC] >> bit) & 1; }
 
 /* The 3-D model's arrays (gm_model.h gm_three_d; docs/three-d-dynamics.md).  The out-of-plane
  * coordinates follow the planar ones: body b's z, theta_1, theta_2 at q[nqp + 3 b ..]. */

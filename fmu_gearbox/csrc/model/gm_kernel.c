@@ -910,6 +910,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
     double kpr = P[P_KPR], kpt = P[P_KPT], cpr = P[P_CPR], cpt = P[P_CPT], gap_p = P[P_GAP_P];
     int always = P[P_ALWAYS] > 0.0;
     int has_te = P[P_HAS_TE] > 0.0;
+    const int cub = (int)P[P_CUBIC];     /* the tables read by the cubic (gm_table): one conversion, not one a lookup */
     int n_roll = (int)P[P_NROLL];
     double k_roll = P[P_KROLL], n_exp = P[P_NEXP], cage = P[P_CAGE];
     double c_step = 1.0, s_step = 0.0;
@@ -1075,8 +1076,8 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         double tr = tau_r - L[L_GR];
         double te_s = 0.0, te_r = 0.0;
         if (has_te) {
-            te_s = gm_lookup(ET + E_SUN * m, m, ts);
-            te_r = gm_lookup(ET + E_RING * m, m, tr);
+            te_s = gm_table(ET + E_SUN * m, m, ts, ((cub >> (GM_CUBIC_E(E_SUN))) & 1));
+            te_r = gm_table(ET + E_RING * m, m, tr, ((cub >> (GM_CUBIC_E(E_RING))) & 1));
         }
         double esx = L[L_ES_X], esy = L[L_ES_Y], erx = L[L_ER_X], ery = L[L_ER_Y];
         double del_s = esx * xs_m + esy * ys_m - rz * sa_s - re * ca_s + rot_s - te_s;
@@ -1122,7 +1123,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
             double da = del_s - ba_s;
             if (sl) x3_slice_tilt(d, q, v, k, 0, 0, &S3[0]);   /* sliced: in contact while any slice is */
             if (sl ? da + S3[0].reach > 0.0 || always : da > 0.0 || always) {
-                double kk = ks && !loaded_b && !isnan(ks[k]) ? ks[k] : gm_lookup(KT + K_SUN * m, m, ts);
+                double kk = ks && !loaded_b && !isnan(ks[k]) ? ks[k] : gm_table(KT + K_SUN * m, m, ts, ((cub >> (K_SUN)) & 1));
                 f_sd = sl ? x3_slices(x3, 0, da, vel_s, kk, c_s, always, &S3[0], &pe, &pd, energy)
                           : flank(da, vel_s, kk, c_s, always, &pe, &pd, energy);
                 kk3[0] = kk;
@@ -1133,7 +1134,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
             double da = del_r - ba_r;
             if (sl) x3_slice_tilt(d, q, v, k, 1, 0, &S3[2]);
             if (sl ? da + S3[2].reach > 0.0 || always : da > 0.0 || always) {
-                double kk = ks && !loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_lookup(KT + K_RING * m, m, tr);
+                double kk = ks && !loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_table(KT + K_RING * m, m, tr, ((cub >> (K_RING)) & 1));
                 f_rd = sl ? x3_slices(x3, 1, da, vel_r, kk, c_r, always, &S3[2], &pe, &pd, energy)
                           : flank(da, vel_r, kk, c_r, always, &pe, &pd, energy);
                 kk3[2] = kk;
@@ -1149,7 +1150,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
             if (sl ? pen + S3[1].reach > 0.0 || always : pen > 0.0 || always) {
                 double vel_sb = esbx * v[6] + esby * v[7] + zv * sa_s - ev * ca_s + rotv_s;
                 if (x3) vel_sb -= x3_flank(d, v, k, 0, 1);
-                double kb = P[P_KB_S] * (ks && loaded_b && !isnan(ks[k]) ? ks[k] : gm_lookup(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB]));
+                double kb = P[P_KB_S] * (ks && loaded_b && !isnan(ks[k]) ? ks[k] : gm_table(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB], ((cub >> (K_SUN_BACK)) & 1)));
                 f_sb = sl ? x3_slices(x3, 0, pen, -vel_sb, kb, c_s, always, &S3[1], &pe, &pd, energy)
                           : flank(pen, -vel_sb, kb, c_s, always, &pe, &pd, energy);
                 kk3[1] = kb;
@@ -1167,7 +1168,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 double vel_rb = erbx * v[3] + erby * v[4] - zv * sa_r - ev * ca_r + rotv_r;
                 if (x3) vel_rb -= x3_flank(d, v, k, 1, 1);
                 if (xr) vel_rb += ring_bv;
-                double kb = P[P_KB_R] * (ks && loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_lookup(KT + K_RING_BACK * m, m, tau_r - L[L_GRB]));
+                double kb = P[P_KB_R] * (ks && loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_table(KT + K_RING_BACK * m, m, tau_r - L[L_GRB], ((cub >> (K_RING_BACK)) & 1)));
                 f_rb = sl ? x3_slices(x3, 1, pen, -vel_rb, kb, c_r, always, &S3[3], &pe, &pd, energy)
                           : flank(pen, -vel_rb, kb, c_r, always, &pe, &pd, energy);
                 kk3[3] = kb;
@@ -1182,8 +1183,8 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
              * (c = -(delta_b + b), delta_b holding -e), F_k the flank's spring force: into the external
              * power (the stiffness's own share is the parametric work, counted apart: gm_summary.c).
              * e' = de/dtau tau', tau' = Z_s (w_s - w_c) / 2 pi (sun mesh), -Z_r (w_r - w_c) / 2 pi (ring). */
-            double ev_s = gm_lookup_slope(ET + E_SUN * m, m, ts) * P[P_ZS] * phv_s * INV_TWO_PI;
-            double ev_r = -gm_lookup_slope(ET + E_RING * m, m, tr) * P[P_ZR] * phv_r * INV_TWO_PI;
+            double ev_s = gm_table_slope(ET + E_SUN * m, m, ts, ((cub >> (GM_CUBIC_E(E_SUN))) & 1)) * P[P_ZS] * phv_s * INV_TWO_PI;
+            double ev_r = -gm_table_slope(ET + E_RING * m, m, tr, ((cub >> (GM_CUBIC_E(E_RING))) & 1)) * P[P_ZR] * phv_r * INV_TWO_PI;
             p_te += (fk4[1] - fk4[0]) * ev_s + (fk4[3] - fk4[2]) * ev_r;
         }
         if (x3) {
@@ -1858,7 +1859,7 @@ static void loaded_flank(const gm_arrays_t *d, const double *q, const double *v,
         double sa = P[P_SA_S], ca = P[P_CA_S];
         double tau = P[P_ZS] * phi_j * INV_TWO_PI;
         double rot = P[P_RBS] * phi_j + rbp * phi, rotv = P[P_RBS] * phv_j + rbp * phv;
-        double te = P[P_HAS_TE] > 0.0 ? gm_lookup(d->ET + E_SUN * m, m, tau - L[L_GS]) : 0.0;
+        double te = P[P_HAS_TE] > 0.0 ? gm_table(d->ET + E_SUN * m, m, tau - L[L_GS], gm_cubic(P, GM_CUBIC_E(E_SUN))) : 0.0;
         if (!loaded_b) {
             *comp = L[L_ES_X] * xm + L[L_ES_Y] * ym - rz * sa - re * ca + rot - te - P[P_BA_S];
             *lin = L[L_ES_X] * q[6] + L[L_ES_Y] * q[7] - zeta * sa - eta * ca + rot;
@@ -1874,7 +1875,7 @@ static void loaded_flank(const gm_arrays_t *d, const double *q, const double *v,
         double sa = P[P_SA_R], ca = P[P_CA_R];
         double tau = -P[P_ZR] * phi_j * INV_TWO_PI;
         double rot = P[P_RBR] * phi_j - rbp * phi, rotv = P[P_RBR] * phv_j - rbp * phv;
-        double te = P[P_HAS_TE] > 0.0 ? gm_lookup(d->ET + E_RING * m, m, tau - L[L_GR]) : 0.0;
+        double te = P[P_HAS_TE] > 0.0 ? gm_table(d->ET + E_RING * m, m, tau - L[L_GR], gm_cubic(P, GM_CUBIC_E(E_RING))) : 0.0;
         if (!loaded_b) {
             *comp = L[L_ER_X] * xm + L[L_ER_Y] * ym + rz * sa - re * ca + rot - te - P[P_BA_R];
             *lin = L[L_ER_X] * q[3] + L[L_ER_Y] * q[4] + zeta * sa - eta * ca + rot;
@@ -1965,7 +1966,7 @@ static void loaded_forces_at(const gm_arrays_t *d, const double *q, const double
                 f += c * (r - loaded_rate(d, P, L, q, vp, k, mesh, loaded_b));
                 rec[fcol + k] = f > 0.0 ? f : 0.0;
             } else {
-                double kk = ks && !isnan(ks[mesh * n + k]) ? ks[mesh * n + k] : gm_lookup(d->KT + table * m, m, clock - L[gcol]);
+                double kk = ks && !isnan(ks[mesh * n + k]) ? ks[mesh * n + k] : gm_table(d->KT + table * m, m, clock - L[gcol], gm_cubic(P, table));
                 rec[fcol + k] = contact_force(comp, r, scale * kk, c);
             }
         }

@@ -28,6 +28,7 @@ enum {
     P_NROLL, P_KROLL, P_NEXP, P_CAGE,   /* rolling-element planet bearing */
     P_LOADED_B,                         /* 1: the operating point loads flank B */
     P_CB_RING,                          /* 1: the carrier bearing sits between carrier and ring */
+    P_CUBIC,                            /* bits: the tables read by the cubic (gm_table): KT 0-3, ET 4-5 */
     GM_NP
 };
 

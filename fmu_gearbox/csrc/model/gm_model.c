@@ -310,6 +310,17 @@ static int assemble(const gm_gearset *gs, const gm_options *o, gm_model *m, char
     P[P_HAS_TE] = 0.0;
     for (int i = 0; i < GM_NE * mm; i++)
         if (d->ET[i] != 0.0) { P[P_HAS_TE] = 1.0; break; }
+    /* the tables sampled from a trigonometric series are read by the cubic (gm_internal.h gm_table):
+     * a Fourier wave's (both flanks), a profile error's without tip relief (assemble.py cubic_tables) */
+    int cubic = 0;
+    for (int mesh = 0; mesh < 2; mesh++) {
+        const gm_mesh *g = &gs->mesh[mesh];
+        if (g->model == GM_MODEL_FOURIER)
+            cubic |= mesh == GM_SUN_PLANET ? (1 << K_SUN) | (1 << K_SUN_BACK) : (1 << K_RING) | (1 << K_RING_BACK);
+        if (g->n_profile_error > 0 && !(g->tip_relief_um > 0.0 && g->tip_relief_length_mm > 0.0))
+            cubic |= 1 << GM_CUBIC_E(mesh == GM_SUN_PLANET ? E_SUN : E_RING);
+    }
+    P[P_CUBIC] = (double)cubic;
 
     /* shaft boundaries: input at speed through a shaft, output loaded by a torque, fixed member
      * held (driven at the frame speed through a shaft when the operating point turns) */

@@ -141,6 +141,7 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
     for (int mesh = 0; mesh < 2; mesh++) {
         int has_a = P[off_a[mesh]] >= 0.0, has_b = P[off_b[mesh]] >= 0.0;
         const double *ET = d->ET + (size_t)table_e[mesh] * d->m;
+        const int ce = gm_cubic(P, GM_CUBIC_E(table_e[mesh]));
         for (int k = 0; k < n; k++) {
             const double *L = d->PL + (size_t)k * GM_NL;
             double ca = rec[(4 + 2 * mesh) * n + k] - P[off_a[mesh]];
@@ -154,25 +155,26 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
             double *pt = s + GS_BLOCK(n, GS_PREV_K + 2 * mesh) + k, *ptv = s + GS_BLOCK(n, GS_PREV_K + 2 * mesh + 1) + k;
             double e0 = 0.0, e1 = 0.0, p0 = 0.0, p1 = 0.0;
             if (te_line) {
-                e1 = gm_lookup(ET, d->m, tau[mesh] - L[col_a[mesh]]);
-                p1 = gm_lookup_slope(ET, d->m, tau[mesh] - L[col_a[mesh]]) * tauv[mesh];
+                e1 = gm_table(ET, d->m, tau[mesh] - L[col_a[mesh]], ce);
+                p1 = gm_table_slope(ET, d->m, tau[mesh] - L[col_a[mesh]], ce) * tauv[mesh];
                 if (!first) {
-                    e0 = gm_lookup(ET, d->m, *pt - L[col_a[mesh]]);
-                    p0 = gm_lookup_slope(ET, d->m, *pt - L[col_a[mesh]]) * *ptv;
+                    e0 = gm_table(ET, d->m, *pt - L[col_a[mesh]], ce);
+                    p0 = gm_table_slope(ET, d->m, *pt - L[col_a[mesh]], ce) * *ptv;
                 }
             }
             for (int fl = 0; fl < 2; fl++) {
                 if (!(fl == 0 ? has_a : has_b)) continue;
                 double c = fl == 0 ? ca : cb, c2 = c > 0.0 ? c * c : 0.0;
                 const double *KT = d->KT + (size_t)(fl == 0 ? table_a[mesh] : table_b[mesh]) * d->m;
-                double kk = gm_lookup(KT, d->m, tau[mesh] - L[fl == 0 ? col_a[mesh] : col_b[mesh]]);
+                const int ck = gm_cubic(P, fl == 0 ? table_a[mesh] : table_b[mesh]);
+                double kk = gm_table(KT, d->m, tau[mesh] - L[fl == 0 ? col_a[mesh] : col_b[mesh]], ck);
                 if (fl == 1) kk *= P[scale_b[mesh]];
                 int slot = 2 * mesh + fl;
                 double *pk = s + GS_BLOCK(n, GS_PREV_K + slot) + k, *pc = s + GS_BLOCK(n, GS_PREV_C2 + slot) + k;
                 if (has_te) {
                     double cpos = c > 0.0 ? c : 0.0;
                     if (!first) {
-                        double k0 = gm_lookup(KT, d->m, *pt - L[fl == 0 ? col_a[mesh] : col_b[mesh]]);
+                        double k0 = gm_table(KT, d->m, *pt - L[fl == 0 ? col_a[mesh] : col_b[mesh]], ck);
                         if (fl == 1) k0 *= P[scale_b[mesh]];
                         w_param += 0.5 * (kk - k0) * 0.5 * (c2 + *pc * *pc);
                         if (te_line) {

@@ -188,6 +188,25 @@ def _mesh_tables(gs: GearSet, mesh: str, label: str):
     return drive, back, te, float(back_phase)
 
 
+def cubic_tables(gs: GearSet) -> int:
+    """P_CUBIC's bits: the tables sampled from a trigonometric series, read by the cubic through
+    their four nearest samples rather than linearly (reference.table_at; gm_internal.h gm_table):
+    both flanks' waves of a mesh with model = 'fourier' (KT rows K_SUN, K_SUN_BACK or K_RING,
+    K_RING_BACK), and a profile error without tip relief (ET rows E_SUN, E_RING: bits 4, 5).  A
+    table with kinks or steps of its own (rectangular, trapezoidal, tip relief, a user's table)
+    stays linear: there the interpolant is the model's law."""
+    bits = 0
+    for mesh, (drive, back, te) in (("sun_planet", (L.K_SUN, L.K_SUN_BACK, L.E_SUN)),
+                                    ("ring_planet", (L.K_RING, L.K_RING_BACK, L.E_RING))):
+        s = gs.params.meshes[mesh].settings
+        if s["model"] == "fourier":
+            bits |= (1 << drive) | (1 << back)
+        relief = (s["tip_relief_um"] or 0.0) > 0.0 and (s["tip_relief_length_mm"] or 0.0) > 0.0
+        if s["profile_error_um"] and not relief:
+            bits |= 1 << (L.N_K + te)
+    return bits
+
+
 def _sun_ring_phase(gs: GearSet) -> float:
     given = gs.params.meshes["ring_planet"].settings["sun_ring_phase_cycles"]
     if given is not None:
@@ -283,6 +302,7 @@ def assemble(gs: GearSet, options: SimulationOptions) -> tuple[KernelData, Stage
                    tables["ring_planet"][0], tables["ring_planet"][1]])
     ET = np.array([tables["sun_planet"][2], tables["ring_planet"][2]])
     P[L.P_HAS_TE] = 1.0 if np.any(ET != 0.0) else 0.0
+    P[L.P_CUBIC] = float(cubic_tables(gs))
 
     # Shaft boundaries.
     bounds = default_boundaries(gs, kin, turning)

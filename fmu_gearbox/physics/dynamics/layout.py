@@ -64,7 +64,8 @@ P_BA_S, P_BA_R = 25, 26                           # flank-A offset [m] (contact 
 P_NROLL, P_KROLL, P_NEXP, P_CAGE = 27, 28, 29, 30  # planet rolling bearing: count (0 = linear), K, n, cage ratio
 P_LOADED_B = 31                                   # 1: the operating point loads flank B (see above)
 P_CB_RING = 32                                    # 1: the carrier bearing sits between carrier and ring (seed 000)
-N_P = 33
+P_CUBIC = 33                                      # bits: tables read by the cubic (KT rows 0-3, ET rows 4-5; reference.table_at)
+N_P = 34
 
 # Central members: C[j, ...] --------------------------------------------------------------------
 C_M, C_I = 0, 1                                   # mass [kg], polar inertia [kg m^2]
@@ -90,6 +91,7 @@ N_L = 21
 # Tables: KT[k, :] stiffness [N/m] over one mesh cycle; ET[k, :] static TE [m] --------------------
 K_SUN, K_SUN_BACK, K_RING, K_RING_BACK = 0, 1, 2, 3
 E_SUN, E_RING = 0, 1
+N_K, N_E = 4, 2                                    # KT and ET rows (P_CUBIC: KT row k is bit k, ET row e bit N_K + e)
 MAX_INSTANTS = 16   # switching instants (two per jump) per stepped stiffness table (assemble.table_jumps)
 
 # Inputs U[...] (held constant over one advance() call) -----------------------------------------

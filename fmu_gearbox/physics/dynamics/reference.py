@@ -36,29 +36,51 @@ from . import layout as L
 TWO_PI = 2.0 * math.pi
 
 
-def _lookup(table: np.ndarray, tau):
-    """Periodic linear interpolation of a table over one cycle at tau (cycles)."""
+def _lookup(table: np.ndarray, tau, cubic: bool = False):
+    """Periodic interpolation of a table over one cycle at tau (cycles): linear, or (``cubic``: a
+    table sampled from a trigonometric series, P_CUBIC) the cubic Hermite interpolant whose slopes
+    at the samples are their central differences (docs/dynamics.md "Tables")."""
     m = table.shape[0]
     x = (np.asarray(tau) - np.floor(tau)) * m
     i = np.floor(x).astype(np.int64)
     w = x - i
     i = np.minimum(i, m - 1)
     j = (i + 1) % m
-    return table[i] + w * (table[j] - table[i])
+    if not cubic:
+        return table[i] + w * (table[j] - table[i])
+    y0, y1 = table[i], table[j]
+    d0 = 0.5 * (table[j] - table[(i - 1) % m])            # slopes per sample spacing
+    d1 = 0.5 * (table[(j + 1) % m] - table[i])
+    w2, w3 = w * w, w * w * w
+    return (2 * w3 - 3 * w2 + 1) * y0 + (w3 - 2 * w2 + w) * d0 + (-2 * w3 + 3 * w2) * y1 + (w3 - w2) * d1
 
 
-def _lookup_slope(table: np.ndarray, tau):
+def _lookup_slope(table: np.ndarray, tau, cubic: bool = False):
     """The slope d/dtau [per cycle] of :func:`_lookup`'s interpolant at tau (its segment's)."""
     m = table.shape[0]
-    i = np.minimum(np.floor((np.asarray(tau) - np.floor(tau)) * m).astype(np.int64), m - 1)
-    return (table[(i + 1) % m] - table[i]) * m
+    x = (np.asarray(tau) - np.floor(tau)) * m
+    i = np.minimum(np.floor(x).astype(np.int64), m - 1)
+    j = (i + 1) % m
+    if not cubic:
+        return (table[j] - table[i]) * m
+    w = x - np.floor(x)
+    y0, y1 = table[i], table[j]
+    d0 = 0.5 * (table[j] - table[(i - 1) % m])
+    d1 = 0.5 * (table[(j + 1) % m] - table[i])
+    w2 = w * w
+    return ((6 * w2 - 6 * w) * y0 + (3 * w2 - 4 * w + 1) * d0 + (-6 * w2 + 6 * w) * y1 + (3 * w2 - 2 * w) * d1) * m
+
+
+def _cubic(P, row: int, te: bool = False) -> bool:
+    """Whether KT row ``row`` (``te``: ET row) is read by the cubic: its bit of P_CUBIC."""
+    return bool((int(P[L.P_CUBIC]) >> (row + (L.N_K if te else 0))) & 1)
 
 
 def profile_error_rates(P, PL, ET, tau_s, tau_r, tauv_s, tauv_r):
     """The profile errors' rates e' [m/s] per planet, sun and ring mesh, at the mesh clocks tau (cycles)
     turning at tauv [cycles/s] (gm_kernel.c: the profile error's power)."""
-    return (_lookup_slope(ET[L.E_SUN], tau_s - PL[:, L.L_GS]) * tauv_s,
-            _lookup_slope(ET[L.E_RING], tau_r - PL[:, L.L_GR]) * tauv_r)
+    return (_lookup_slope(ET[L.E_SUN], tau_s - PL[:, L.L_GS], _cubic(P, L.E_SUN, te=True)) * tauv_s,
+            _lookup_slope(ET[L.E_RING], tau_r - PL[:, L.L_GR], _cubic(P, L.E_RING, te=True)) * tauv_r)
 
 
 def _cross(a, b):
@@ -190,8 +212,8 @@ def evaluate(q, v, tref, U, data, ks=None):
     rot_r = rbr * phi_rel[L.RING] - rbp * phi
     rotv_s = rbs * phiv_rel[L.SUN] + rbp * phv
     rotv_r = rbr * phiv_rel[L.RING] - rbp * phv
-    te_s = _lookup(ET[L.E_SUN], tau_s - PL[:, L.L_GS])
-    te_r = _lookup(ET[L.E_RING], tau_r - PL[:, L.L_GR])
+    te_s = _lookup(ET[L.E_SUN], tau_s - PL[:, L.L_GS], _cubic(P, L.E_SUN, te=True))
+    te_r = _lookup(ET[L.E_RING], tau_r - PL[:, L.L_GR], _cubic(P, L.E_RING, te=True))
 
     del_s = es @ ds_m - rz * sa_s - re * ca_s + rot_s - te_s
     del_sb = esb @ ds_m + rz * sa_s - re * ca_s + rot_s - te_s
@@ -202,8 +224,8 @@ def evaluate(q, v, tref, U, data, ks=None):
     vel_r = er @ dv[L.RING] + zv * sa_r - ev * ca_r + rotv_r
     vel_rb = erb @ dv[L.RING] - zv * sa_r - ev * ca_r + rotv_r
 
-    k_s = _lookup(KT[L.K_SUN], tau_s - PL[:, L.L_GS])
-    k_r = _lookup(KT[L.K_RING], tau_r - PL[:, L.L_GR])
+    k_s = _lookup(KT[L.K_SUN], tau_s - PL[:, L.L_GS], _cubic(P, L.K_SUN))
+    k_r = _lookup(KT[L.K_RING], tau_r - PL[:, L.L_GR], _cubic(P, L.K_RING))
     loaded_b = P[L.P_LOADED_B] > 0.0
     if ks is not None and not loaded_b:
         k_s = np.where(np.isnan(ks[:n]), k_s, ks[:n])
@@ -231,7 +253,7 @@ def evaluate(q, v, tref, U, data, ks=None):
         if b < 0.0:
             continue
         tau = (tau_s if mesh == "s" else tau_r) - PL[:, gcol]
-        kl = _lookup(KT[kt_row], tau)
+        kl = _lookup(KT[kt_row], tau, _cubic(P, kt_row))
         if ks is not None and loaded_b:
             part = ks[:n] if mesh == "s" else ks[n:]
             kl = np.where(np.isnan(part), kl, part)
@@ -464,7 +486,7 @@ def loaded_flank(data, q, v, k, mesh):
         sa, ca = P[L.P_SA_S], P[L.P_CA_S]
         tau = P[L.P_ZS] * phi_j / TWO_PI
         rot, rotv = P[L.P_RBS] * phi_j + rbp * phi, P[L.P_RBS] * phv_j + rbp * phv
-        te = _lookup(ET[L.E_SUN], tau - Lk[L.L_GS]) if has_te else 0.0
+        te = _lookup(ET[L.E_SUN], tau - Lk[L.L_GS], _cubic(P, L.E_SUN, te=True)) if has_te else 0.0
         vx, vy = v[..., 6], v[..., 7]
         if not loaded_b:
             comp = Lk[L.L_ES_X] * xm + Lk[L.L_ES_Y] * ym - rz * sa - re * ca + rot - te - P[L.P_BA_S]
@@ -478,7 +500,7 @@ def loaded_flank(data, q, v, k, mesh):
     sa, ca = P[L.P_SA_R], P[L.P_CA_R]
     tau = -P[L.P_ZR] * phi_j / TWO_PI
     rot, rotv = P[L.P_RBR] * phi_j - rbp * phi, P[L.P_RBR] * phv_j - rbp * phv
-    te = _lookup(ET[L.E_RING], tau - Lk[L.L_GR]) if has_te else 0.0
+    te = _lookup(ET[L.E_RING], tau - Lk[L.L_GR], _cubic(P, L.E_RING, te=True)) if has_te else 0.0
     vx, vy = v[..., 3], v[..., 4]
     if not loaded_b:
         comp = Lk[L.L_ER_X] * xm + Lk[L.L_ER_Y] * ym + rz * sa - re * ca + rot - te - P[L.P_BA_R]
@@ -600,7 +622,7 @@ def loaded_forces_at(data, q, v, vp, rec, ks=None):
                 if ks is not None and not math.isnan(ks[mesh * PL.shape[0] + k]):
                     k_t = scale * float(ks[mesh * PL.shape[0] + k])
                 else:
-                    k_t = scale * float(_lookup(data.KT[table], clock - PL[k, gcol]))
+                    k_t = scale * float(_lookup(data.KT[table], clock - PL[k, gcol], _cubic(data.P, table)))
                 f[k] = float(_contact_force(comp[k], r, k_t, c))
         out[fkey] = f
     return out

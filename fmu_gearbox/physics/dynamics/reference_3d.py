@@ -55,7 +55,7 @@ import numpy as np
 
 from ...errors import ParameterError
 from . import layout as L
-from .reference import TWO_PI, _clearance, _lookup, _lookup_slope, _radial_bearing, has_base_motion
+from .reference import TWO_PI, _clearance, _cubic, _lookup, _lookup_slope, _radial_bearing, has_base_motion
 
 MESHES = ("sun", "ring")
 FLANKS = ("A", "B")
@@ -356,13 +356,13 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
             xy = runout(j) + q[3 * j:3 * j + 2]
             xyv = v[3 * j:3 * j + 2]
             # the static TE on the drive flank's clock (both flanks: the same tooth pair's error)
-            te = _lookup(ET[L.E_SUN if mesh == "sun" else L.E_RING],
-                         clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR])
+            e_row = L.E_SUN if mesh == "sun" else L.E_RING
+            te = _lookup(ET[e_row], clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR], _cubic(P, e_row, te=True))
             # its rate: the flanks' potentials depend on the clock through e(tau), which the law takes as
             # prescribed, so e' does work from outside the equations, dV/de e' = te_sign F_k e' (F_k the
             # flank's spring force): into the external power (gm_kernel.c, the profile error's power)
-            te_rate = _lookup_slope(ET[L.E_SUN if mesh == "sun" else L.E_RING],
-                                    clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR]) * clock_rate[mesh]
+            te_rate = _lookup_slope(ET[e_row], clock[mesh] - PL[k, L.L_GS if mesh == "sun" else L.L_GR],
+                                    _cubic(P, e_row, te=True)) * clock_rate[mesh]
             gat, pat = d3.oop(j), d3.oop(3 + k)
             x_oop = np.concatenate([q[gat:gat + 3], q[pat:pat + 3]])
             v_oop = np.concatenate([v[gat:gat + 3], v[pat:pat + 3]])
@@ -390,7 +390,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
                 rec[dkeys[(mesh, fl)]][k] = comp + off if fl == "A" else -(comp + off)
                 th = trow @ (x_oop + wob) + d3.tilt_offset[k, mi, fi]   # the face tilt (lead slope, runout)
                 thv = trow @ v_oop
-                kf = scale * _lookup(KT[table], clock[mesh] - PL[k, gcol])
+                kf = scale * _lookup(KT[table], clock[mesh] - PL[k, gcol], _cubic(P, table))
                 cm = damping[mesh]
                 if d3.face_slices:
                     if off < 0.0:

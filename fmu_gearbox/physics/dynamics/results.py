@@ -466,13 +466,13 @@ class RunResult:
         q = self.r["q"]
         tau_s = P[L.P_ZS] * (q[:, 8] - q[:, 2]) / (2 * math.pi)
         tau_r = -P[L.P_ZR] * (q[:, 5] - q[:, 2]) / (2 * math.pi)
-        from .reference import _lookup
+        from .reference import _cubic, _lookup
         total = np.zeros(len(q))
         for tau, flanks in zip((tau_s, tau_r), self.compressions()):
             for comp, row, gcol in flanks:
                 if comp is None:
                     continue
-                k = _lookup(KT[row], tau[:, None] - PL[None, :, gcol])
+                k = _lookup(KT[row], tau[:, None] - PL[None, :, gcol], _cubic(P, row))
                 c2 = np.maximum(comp, 0.0) ** 2
                 dw = 0.5 * (k[1:] - k[:-1]) * 0.5 * (c2[1:] + c2[:-1])
                 total[1:] += np.cumsum(dw.sum(axis=1))
@@ -489,7 +489,7 @@ class RunResult:
         P, PL, KT, ET = d.P, d.PL, d.KT, d.ET
         if not P[L.P_HAS_TE] > 0.0 or self._face_sliced():
             return 0.0
-        from .reference import _lookup, _lookup_slope
+        from .reference import _cubic, _lookup, _lookup_slope
         q, v, t = self.r["q"], self.r["v"], self.r["t"]
         clocks = (P[L.P_ZS] * (q[:, 8] - q[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (q[:, 5] - q[:, 2]) / (2 * math.pi))
         rates = (P[L.P_ZS] * (v[:, 8] - v[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (v[:, 5] - v[:, 2]) / (2 * math.pi))
@@ -497,13 +497,13 @@ class RunResult:
         for tau, tauv, flanks, e_row, e_col in zip(clocks, rates, self.compressions(), (L.E_SUN, L.E_RING),
                                                    (L.L_GS, L.L_GR)):
             arg = tau[:, None] - PL[None, :, e_col]   # both flanks: the drive flank's clock (gm_kernel.c)
-            e = _lookup(ET[e_row], arg)
-            e_rate = _lookup_slope(ET[e_row], arg) * tauv[:, None]
+            e = _lookup(ET[e_row], arg, _cubic(P, e_row, te=True))
+            e_rate = _lookup_slope(ET[e_row], arg, _cubic(P, e_row, te=True)) * tauv[:, None]
             for (comp, k_row, k_col), sign, scale in zip(flanks, (-1.0, 1.0), (1.0, P[L.P_KB_S] if e_row == L.E_SUN
                                                                                else P[L.P_KB_R])):
                 if comp is None:
                     continue
-                force = scale * _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col]) * np.maximum(comp, 0.0)
+                force = scale * _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col], _cubic(P, k_row)) * np.maximum(comp, 0.0)
                 step = 0.5 * (force[1:] + force[:-1]) * np.diff(e, axis=0)
                 trapezoid = 0.5 * (force[1:] * e_rate[1:] + force[:-1] * e_rate[:-1]) * np.diff(t)[:, None]
                 total += sign * float(np.sum(step - trapezoid))
