@@ -54,12 +54,14 @@ def _sweep(hz):
 
 
 def test_a_first_speed_without_a_solution_is_reached_by_sweeping_back():
-    """An up-sweep from 358 Hz (H = 8): Newton's method converges there from neither the
-    linear-contact start nor a run-up (nor at 358.5 Hz), which made the sweep an error.  It starts
-    at 359 Hz, the first speed that converges, and sweeps back down from there: both speeds are
-    reached that way (over a subdivided step), and every point is the simulator's orbit.
-    (``swept_back`` lists only speeds whose starts from scratch failed: the old error's cause.)"""
-    speeds, fr = _sweep([358.0, 358.5, 359.0])
+    """A down-sweep from 359.4 Hz (H = 8): Newton's method converges there from neither the
+    linear-contact start nor a run-up (nor at 359.3 Hz), which made the sweep an error.  It starts
+    at 359.2 Hz, the first speed that converges, and sweeps back up from there: both speeds are
+    reached that way (in 4-5 iterations each), and every point is the simulator's orbit.
+    (``swept_back`` lists only speeds whose starts from scratch failed: the old error's cause.  Until
+    the Fourier tables were read by the cubic the same happened at 358 and 358.5 Hz on an up-sweep;
+    there the balance at H = 8 now ends below 358.6 Hz, at the edge of the contact loss.)"""
+    speeds, fr = _sweep([359.4, 359.3, 359.2])
     assert fr.not_converged == [] and fr.stopped == ""
     np.testing.assert_allclose(fr.speed_rpm, speeds, rtol=1e-15)       # the requested order
     np.testing.assert_allclose(fr.swept_back, [speeds[1], speeds[0]], rtol=1e-15)

@@ -25,6 +25,7 @@ import numpy as np
 from ...errors import ParameterError, SimulationError, type_name
 from .balance import HarmonicBalance
 from .blas_threads import single_blas_thread
+from .extremes import refine_extremes
 from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MIN_SAMPLES, COARSE_SPAN, Floquet, floquet, groups
 from .gear import GearSystem
 from .harmonics import Basis, harmonic_set
@@ -381,6 +382,14 @@ class Problem:
         # reductions of the forces cost as much as the model's evaluations at the 4 N points
         x = phi @ X
         F, B, stats = g.dense(tau * T, x, (dphi @ X) / T, speed)
+
+        def forces_at(t_s):
+            ph, dph = _dense_tables(self.basis, t_s / T)
+            return g.dense(t_s, ph @ X, (dph @ X) / T, speed)[0]
+
+        # the peaks and minima on the orbit, not on the grid (extremes.py: the grid's were off by
+        # 4e-4 of the dynamic force on seed 000's set-up, a hundred times the series' error)
+        stats[3], stats[4] = refine_extremes(forces_at, tau * T, F, T)
         if self.options.floquet == "integrator":
             from .floquet import classify
             from .gear import monodromy_by_integration
@@ -761,6 +770,14 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
 
         from .keyed import KeyedGearSystem
 
+        if key != "output_torque_Nm":
+            # the values' extremes checked as the gear set's key before any work (a key's bounds
+            # are an interval): a value out of them is the caller's error, named now (exit 2);
+            # along the curve a trial value out of them is a step too long (keyed.py)
+            from ..params import load_gearset
+
+            for v in sorted({min(vals), max(vals)} - {vals[0]}):
+                load_gearset(gearset, {**base, key: v}, argument="gearset")
         prob = Problem(KeyedGearSystem(build, vals[0], key), options)
         prob.p0 = vals[0]
         settings = _settings(prob, input_member, fixed_member, output_torque_Nm, gravity, overrides, options)
