@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections import OrderedDict
 from collections.abc import Callable
 
-from ...errors import ParameterError
+from ...errors import ParameterError, SimulationError
 from .gear import GearSystem
 from .system import PeriodicSystem
 
@@ -38,7 +38,15 @@ class KeyedGearSystem(PeriodicSystem):
         key = float(p)
         g = self._cache.get(key)
         if g is None:
-            g = GearSystem(self.build(key))
+            try:
+                g = GearSystem(self.build(key))
+            except ParameterError as e:
+                if not self._cache:
+                    raise           # the first value: the user's, named as every bad input is
+                # a trial value of the continuation (an arclength predictor past the range's end,
+                # a backlash below 0): not the user's error but a step too long -- the corrector
+                # takes it as one that did not converge and shortens it
+                raise SimulationError(f"{self.name} = {key:g} is not a valid value ({e})") from None
             if self.subharmonic != 1:
                 g.set_subharmonic(self.subharmonic)
             if self._cache and g.periods != next(iter(self._cache.values())).periods:
