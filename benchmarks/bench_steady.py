@@ -10,19 +10,24 @@ mesh frequencies 300 and 420 Hz.
 Two ranges: 300-420 Hz (the resonance with contact loss) and 20-120 Hz (seed 000's range, no
 contact loss at this load).  For each:
 
-1. The accuracy: at a few speeds, the harmonic balance at H = 12 against a converged reference
-   (H = 24, checked against time integration at 8192 steps per mesh): the largest error of the
-   alternating RMS and peak of the loaded mesh forces, relative to the dynamic force (the
-   alternating RMS, at least 1 % of the mean load: ``error``).
-2. The time integration's settings for that accuracy: the cheapest (steps per mesh, transient
-   mesh periods) of a ladder whose error at the same speeds is at most the harmonic balance's
-   (or the finest of the ladder, which is then said).
+1. The reference at 4-5 check speeds: time integration at 8192 steps per mesh after 250 mesh
+   periods (at the middle speed checked against twice as fine and long, and against the balance
+   at H = 24 with 1024 samples).  The error of a result: the largest difference of the
+   alternating RMS and peak of the loaded mesh forces from the reference's, relative to the
+   dynamic force (the alternating RMS, at least 1 % of the mean load: ``error``), over the check
+   speeds.  (Until 2026-12-25 the reference was the balance at H = 24 with its default 200
+   samples, which aliased the linear tables' roughness onto its top harmonics: 3e-4 off.)
+2. The harmonic balance's error at H = 12, and the time integration's settings for it: the
+   cheapest (steps per mesh, transient mesh periods) of a ladder whose error is at most the
+   harmonic balance's (or the finest of the ladder, which is then said).
 3. Both over the 200 speeds: wall time (the best of three runs each), the ratio, and the largest
    difference between them; the harmonic balance with its default floquet_accuracy ('verdict':
    the coarse monodromy where it decides the verdict) and, alternating with it in each round,
    with 'full' (today's analysis at every point): its ratio, and how far their results are.
+4. The ratio at other accuracies (``work_precision``): the balance at H = 8, 10 and 16, each
+   against the cheapest rung with at most its error, both timed over the 200 speeds.
 
-    .venv/bin/python benchmarks/bench_steady.py            # ~5-10 min on 2 cores
+    .venv/bin/python benchmarks/bench_steady.py            # ~15-20 min on 2 cores
     .venv/bin/python benchmarks/bench_steady.py --quick    # 20 speeds
     .venv/bin/python benchmarks/bench_steady.py --baseline DIR   # and an older version, alternating
 
@@ -62,6 +67,9 @@ TORQUE_NM = 5000.0
 HB_HARMONICS = 12
 REPEATS = 3            # the curve's timings: the best of three runs of each side
 REFERENCE_HARMONICS = 24
+REFERENCE_SAMPLES = 1024      # the harmonic-balance check of the reference: samples far beyond 8 H
+REFERENCE_STEPS, REFERENCE_PERIODS = 8192, 250    # the reference: time integration (steps per mesh, transient periods)
+WORK_PRECISION_HARMONICS = (8, 10, 16)            # besides HB_HARMONICS: the ratio at other accuracies
 # the two ranges: the resonance with contact loss, and seed 000's range of Figs. 7-10 below it
 # (no contact loss at this load; there the simulator's step is bounded by omega_max h <= 1)
 # The time domain's ladder of (steps per mesh period, transient mesh periods), tried in the order
@@ -74,9 +82,10 @@ CASES = {
                                     ladder=[(64, 100), (128, 60), (128, 100), (192, 60), (192, 100), (256, 60),
                                             (256, 100), (256, 200), (512, 150), (1024, 150), (2048, 150)]),
     "linear 20-120 Hz": dict(range_hz=(20.0, 120.0), check_hz=(20.0, 40.0, 70.0, 120.0),
-                             ladder=[(64, 100), (512, 100), (1024, 60), (1024, 80), (1280, 60), (1024, 100),
-                                     (1280, 80), (1536, 80), (1280, 100), (1024, 150), (2048, 100), (1536, 150),
-                                     (2048, 150), (2048, 200), (4096, 200), (8192, 250)]),
+                             ladder=[(64, 100), (256, 60), (512, 100), (1024, 60), (1024, 80), (1280, 60),
+                                     (1024, 100), (1280, 80), (1536, 80), (1280, 100), (2048, 80), (1024, 150),
+                                     (1536, 100), (2048, 100), (1536, 150), (2048, 150), (2560, 150), (2048, 200),
+                                     (3072, 200), (4096, 200), (4096, 250)]),
 }
 # the first version's rung at 20-120 Hz, timed as well for comparison with its published ratio
 FIRST_VERSION_RUNG = {"linear 20-120 Hz": (2048, 200)}
@@ -124,14 +133,15 @@ def error(a, b) -> float:
     return float(max(d_rms.max(), d_peak.max()))
 
 
-def time_sweep(lo: float, hi: float, n_speeds: int, common: dict, accuracy: str | None = None) -> dict:
+def time_sweep(lo: float, hi: float, n_speeds: int, common: dict, accuracy: str | None = None,
+               harmonics: int = HB_HARMONICS) -> dict:
     """One harmonic-balance sweep of n_speeds over mesh frequencies lo..hi [Hz]: wall and processor
     time, the Floquet analysis's share (wall), the largest multipliers and alternating RMS.
     ``accuracy``: SteadyOptions.floquet_accuracy (None: the default -- also of a baseline without
     the option)."""
     speeds = [rpm(f) for f in np.linspace(lo, hi, n_speeds)]
-    opts = (SteadyOptions(harmonics=HB_HARMONICS) if accuracy is None
-            else SteadyOptions(harmonics=HB_HARMONICS, floquet_accuracy=accuracy))
+    opts = (SteadyOptions(harmonics=harmonics) if accuracy is None
+            else SteadyOptions(harmonics=harmonics, floquet_accuracy=accuracy))
     t0, c0 = time.perf_counter(), time.process_time()
     with _timed(Problem, "_sampled_floquet") as floquet_s:
         fr = frequency_response(PRESET, speeds, TORQUE_NM, options=opts, method="sweep", **common)
@@ -154,28 +164,46 @@ def baseline_sweep(baseline: str, lo: float, hi: float, n_speeds: int) -> dict:
 def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str | None = None) -> dict:
     hb_opt = SteadyOptions(harmonics=HB_HARMONICS)
     check = case["check_hz"]
-    # 1. accuracy of the harmonic balance against the converged reference
-    refs = {f: steady_state(PRESET, rpm(f), TORQUE_NM, options=SteadyOptions(harmonics=REFERENCE_HARMONICS), **common)
-            for f in check}
-    hb_err = max(error(steady_state(PRESET, rpm(f), TORQUE_NM, options=hb_opt, **common), refs[f]) for f in refs)
+    lo, hi = case["range_hz"]
+    speeds = [rpm(f) for f in np.linspace(lo, hi, n_speeds)]
+    # 1. the reference at each check speed: time integration far finer and longer than any rung
+    # of the ladder (independent of the harmonic balance); at the middle speed it is checked
+    # against one twice as fine and twice as long, and against the harmonic balance at
+    # REFERENCE_HARMONICS with ample samples (two converged answers by two methods)
+    refs = {f: time_domain_response(PRESET, rpm(f), TORQUE_NM, transient_periods=REFERENCE_PERIODS,
+                                    steps_per_mesh=REFERENCE_STEPS, **common) for f in check}
     mid = check[len(check) // 2]
-    fine = time_domain_response(PRESET, rpm(mid), TORQUE_NM, transient_periods=250, steps_per_mesh=8192, **common)
-    ref_vs_fine = error(refs[mid], fine)
-    # 2. the time integration's cheapest settings with at most that error
-    chosen, ladder = None, []
+    finer = time_domain_response(PRESET, rpm(mid), TORQUE_NM, transient_periods=2 * REFERENCE_PERIODS,
+                                 steps_per_mesh=2 * REFERENCE_STEPS, **common)
+    ref_vs_finer = error(refs[mid], finer)
+    hb_ref = steady_state(PRESET, rpm(mid), TORQUE_NM, options=SteadyOptions(harmonics=REFERENCE_HARMONICS,
+                                                                             samples=REFERENCE_SAMPLES), **common)
+    hb_ref_vs_ref = error(hb_ref, refs[mid])
+
+    def hb_error(harmonics: int) -> float:
+        opt = SteadyOptions(harmonics=harmonics)
+        return max(error(steady_state(PRESET, rpm(f), TORQUE_NM, options=opt, **common), refs[f]) for f in refs)
+
+    hb_err = hb_error(HB_HARMONICS)
+    # 2. the time integration's ladder, every rung's error at the check speeds (the reference's own
+    # rung excluded); the headline takes the cheapest rung with at most the harmonic balance's error
+    ladder = []
     for spm, transient in sorted(case["ladder"], key=lambda r: r[0] * r[1]):
+        if (spm, transient) == (REFERENCE_STEPS, REFERENCE_PERIODS):
+            continue
         e = max(error(time_domain_response(PRESET, rpm(f), TORQUE_NM, transient_periods=transient,
                                            steps_per_mesh=spm, **common), refs[f]) for f in refs)
         ladder.append({"steps_per_mesh": spm, "transient_periods": transient, "error": e})
-        if e <= hb_err:
-            chosen = ladder[-1]
-            break
+
+    def cheapest(err: float):
+        """The cheapest rung with at most ``err`` (None: the ladder does not reach it)."""
+        return next((r for r in ladder if r["error"] <= err), None)
+
+    chosen = cheapest(hb_err)
     met = chosen is not None
     if chosen is None:
         chosen = ladder[-1]
     # 3. the curve both ways
-    lo, hi = case["range_hz"]
-    speeds = [rpm(f) for f in np.linspace(lo, hi, n_speeds)]
     # each side the best of REPEATS runs: the machine is shared, and a run can lose a third of
     # its speed to others' processes
     # its processor time too (both sides run on one thread: what the work costs, whatever the
@@ -219,18 +247,46 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
             time_domain_response(PRESET, s, TORQUE_NM, transient_periods=first[1], steps_per_mesh=first[0], **common)
         td_first_s = time.perf_counter() - t0
 
+    # 4. the ratio at other accuracies: the harmonic balance at other harmonic counts, each against
+    # the cheapest rung of the ladder with at most its error, both over the 200 speeds, each side
+    # the best of REPEATS runs as the headline's (a rung timed once for every count it serves)
+    td_times = {(chosen["steps_per_mesh"], chosen["transient_periods"]): td_s}
+    work = []
+    for harmonics in WORK_PRECISION_HARMONICS:
+        e = hb_error(harmonics)
+        sweep_s = min(time_sweep(lo, hi, n_speeds, common, harmonics=harmonics)["wall_s"] for _ in range(REPEATS))
+        rung = cheapest(e)
+        row = {"harmonics": harmonics, "hb_error": e, "hb_sweep_s": sweep_s,
+               "td_rung": None if rung is None else [rung["steps_per_mesh"], rung["transient_periods"]],
+               "td_error": None if rung is None else rung["error"], "td_s": None, "ratio": None}
+        if rung is not None:
+            key = (rung["steps_per_mesh"], rung["transient_periods"])
+            if key not in td_times:
+                best = np.inf
+                for _ in range(REPEATS):
+                    t0 = time.perf_counter()
+                    for sp in speeds:
+                        time_domain_response(PRESET, sp, TORQUE_NM, transient_periods=key[1], steps_per_mesh=key[0],
+                                             **common)
+                    best = min(best, time.perf_counter() - t0)
+                td_times[key] = best
+            row.update(td_s=td_times[key], ratio=td_times[key] / sweep_s)
+        work.append(row)
+
     t0 = time.perf_counter()
     fr_arc = frequency_response(PRESET, (speeds[0], speeds[-1]), TORQUE_NM, options=hb_opt, points=n_speeds, **common)
     arc_s = time.perf_counter() - t0
     out = {"speeds": n_speeds, "range_hz": [lo, hi], "harmonics": HB_HARMONICS, "hb_error": hb_err,
-           "reference_vs_td8192": ref_vs_fine, "td_ladder": ladder, "td_chosen": chosen, "td_met_accuracy": met,
+           "reference": {"steps_per_mesh": REFERENCE_STEPS, "transient_periods": REFERENCE_PERIODS},
+           "reference_vs_finer": ref_vs_finer, "hb_reference_harmonics": REFERENCE_HARMONICS,
+           "hb_reference_samples": REFERENCE_SAMPLES, "hb_reference_vs_reference": hb_ref_vs_ref, "td_ladder": ladder, "td_chosen": chosen, "td_met_accuracy": met,
            "hb_sweep_s": hb_s, "td_s": td_s, "ratio": td_s / hb_s,
            "hb_sweep_cpu_s": hb_cpu, "td_cpu_s": td_cpu, "ratio_cpu": td_cpu / hb_cpu, "hb_vs_td_max_difference": diff,
            "td_default_s": td_default_s, "ratio_default": td_default_s / hb_s,
            "hb_vs_td_default_max_difference": diff_default,
            "td_first_version_rung": first, "td_first_version_rung_s": td_first_s,
            "ratio_first_version_rung": None if td_first_s is None else td_first_s / hb_s,
-           "hb_sweep_floquet_s": hb_floquet_s,
+           "hb_sweep_floquet_s": hb_floquet_s, "work_precision": work,
            "coarse_points": int(sum(p.stability.coarse for p in fr.points)),
            "full_sweep_s": full_s, "full_sweep_cpu_s": full_cpu, "full_sweep_floquet_s": full_floquet_s,
            "ratio_full": td_s / full_s, "ratio_full_cpu": td_cpu / full_cpu,
@@ -253,8 +309,10 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
                     "baseline_alternating_rms_difference": float(np.max(np.abs(np.array(base["alternating_rms_N"])
                                                                                   - alt_new)) / np.max(alt_new))})
     print(f"== {name}")
-    print(f"harmonic balance H={HB_HARMONICS}: error {hb_err:.2e} against H={REFERENCE_HARMONICS} "
-          f"(which is {ref_vs_fine:.2e} off time integration at 8192 steps per mesh at {mid:g} Hz)")
+    print(f"reference: time integration at {REFERENCE_STEPS} steps/mesh after {REFERENCE_PERIODS} mesh periods; at "
+          f"{mid:g} Hz {ref_vs_finer:.2e} off twice as fine and long, {hb_ref_vs_ref:.2e} off the harmonic balance at "
+          f"H={REFERENCE_HARMONICS} ({REFERENCE_SAMPLES} samples)")
+    print(f"harmonic balance H={HB_HARMONICS}: error {hb_err:.2e}")
     for row in ladder:
         print(f"  time integration {row['steps_per_mesh']:5d} steps/mesh, {row['transient_periods']:4d} transient "
               f"periods: error {row['error']:.2e}")
@@ -268,6 +326,11 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
     if td_first_s is not None:
         print(f"  time integration at the first version's rung {first}: {td_first_s:.2f} s -> ratio "
               f"{td_first_s / hb_s:.1f}x")
+    for row in work:
+        td = ("the ladder does not reach it" if row["td_rung"] is None else
+              f"time integration {row['td_rung'][0]} steps/mesh, {row['td_rung'][1]} periods (error "
+              f"{row['td_error']:.2e}) {row['td_s']:.2f} s -> ratio {row['ratio']:.1f}x")
+        print(f"  H={row['harmonics']}: error {row['hb_error']:.2e}, sweep {row['hb_sweep_s']:.2f} s; {td}")
     print(f"  of the harmonic balance sweep, the Floquet analysis: {hb_floquet_s:.2f} s "
           f"({out['coarse_points']} of {len(fr.points)} points judged by the coarse monodromy)")
     print(f"  floquet_accuracy='full' in the same run: {full_s:.2f} s wall (Floquet {full_floquet_s:.2f} s) / "

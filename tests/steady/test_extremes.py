@@ -28,13 +28,15 @@ def test_a_smooth_extremum_is_found_far_below_the_grids_error():
 
     t, F = _grid(f)
     fine = f(np.linspace(0.0, T, 2_000_001))
-    peak, low = refine_extremes(f, t, F, T)
     exact_max, exact_min = fine.max(axis=0), fine.min(axis=0)
     assert np.all(F.max(axis=0) < exact_max - 1e-4)           # the grid misses it
-    # three parabolic steps from 32 samples a period of the highest harmonic: 2e-10 of the amplitude
-    # (the grid's error is 5e-4); the series' own samples are at least as dense (8 per harmonic, 4x)
-    np.testing.assert_allclose(peak, exact_max, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(low, exact_min, rtol=0, atol=1e-9)
+    # from 32 samples a period of the highest harmonic (a steady state's dense series has at least
+    # as many: 4 x 8 per harmonic): the default two parabolic steps leave 1.2e-7 of the amplitude,
+    # three 2e-10 (the grid's error is 5e-4)
+    for iterations, bound in ((None, 5e-7), (3, 1e-9)):
+        peak, low = refine_extremes(f, t, F, T, iterations)
+        np.testing.assert_allclose(peak, exact_max, rtol=0, atol=bound)
+        np.testing.assert_allclose(low, exact_min, rtol=0, atol=bound)
 
 
 def test_of_two_humps_of_nearly_one_height_the_higher_on_the_orbit_wins():

@@ -27,13 +27,14 @@ from .balance import HarmonicBalance
 from .blas_threads import single_blas_thread
 from .extremes import refine_extremes
 from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MIN_SAMPLES, COARSE_SPAN, Floquet, floquet, groups
-from .gear import GearSystem
+from .gear import DENSE_STATISTICS, GearSystem
 from .harmonics import Basis, harmonic_set
 from .resume import arclength_curve
 from .saltation import gear_contact, gear_margins, gear_saltations, grazing, tilting_flanks
 from .sweep import sweep_values
 
 MESHES = ("sun_planet", "ring_planet")
+_PEAK, _MIN = DENSE_STATISTICS.index("peak_N"), DENSE_STATISTICS.index("min_N")   # GearSystem.dense's rows
 DEFAULT_HARMONICS = 8
 SAMPLES_PER_HARMONIC = 8      # N = 8 x the highest index: the nonsmooth contact forces need more than 4
 FLOQUET_GROUP = 9             # samples of constant contact state the monodromy holds at their middle one,
@@ -387,9 +388,9 @@ class Problem:
             ph, dph = _dense_tables(self.basis, t_s / T)
             return g.dense(t_s, ph @ X, (dph @ X) / T, speed)[0]
 
-        # the peaks and minima on the orbit, not on the grid (extremes.py: the grid's were off by
-        # 4e-4 of the dynamic force on seed 000's set-up, a hundred times the series' error)
-        stats[3], stats[4] = refine_extremes(forces_at, tau * T, F, T)
+        # the peaks and minima on the orbit, not on the grid (extremes.py: the grid's were off by up
+        # to 8e-4 of the dynamic force on seed 000's set-up, more than the series' error from H = 12)
+        stats[_PEAK], stats[_MIN] = refine_extremes(forces_at, tau * T, F, T)
         if self.options.floquet == "integrator":
             from .floquet import classify
             from .gear import monodromy_by_integration
