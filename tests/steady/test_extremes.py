@@ -11,6 +11,8 @@ import pytest
 from fmu_gearbox.physics.steady import SteadyOptions, steady_state, time_domain_response
 from fmu_gearbox.physics.steady.extremes import refine_extremes
 
+from .test_steady_restarts import _overrides
+
 T = 0.02      # [s]
 
 
@@ -69,14 +71,9 @@ def test_a_plateau_or_a_kink_keeps_the_grids_value_and_never_loses_ground():
     assert peak[1] <= 1.0 + 1e-15
 
 
-# bench_steady.py's set-up: seed 000's PG-B, carrier input, a 45 % first-harmonic stiffness wave, 10 um
-# of profile error, a third of the backlash, 5 kN m: no contact loss at 40 and 120 Hz mesh frequency
-def _overrides():
-    ov = {"carrier.bearing_to": "housing", "carrier.bearing_stiffness_N_per_m": 1.8947e9}
-    for m in ("sun_planet", "ring_planet"):
-        ov.update({f"mesh.{m}.model": "fourier", f"mesh.{m}.fourier_cos": [0.45],
-                   f"mesh.{m}.profile_error_um": [10.0], f"mesh.{m}.backlash_um": 400.0 / 3.0})
-    return ov
+# bench_steady.py's set-up (test_steady_restarts._overrides with its 10 um of profile error): seed
+# 000's PG-B, carrier input, a 45 % first-harmonic stiffness wave, a third of the backlash, 5 kN m: no
+# contact loss at 40 and 120 Hz mesh frequency
 
 
 def _error(a, b):
@@ -93,7 +90,7 @@ def test_the_harmonic_balance_matches_long_time_integration_to_its_truncation(me
     # integration at 4096 steps a mesh after 200 periods (its own error ~5e-6 here: bench_steady.py)
     # agree to 3e-5 of the dynamic force; before, the grid's peaks and the tables' linear kinks left
     # 1e-4 to 5e-4 between them, and more harmonics did not help.
-    common = dict(input_member="carrier", overrides=_overrides())
+    common = dict(input_member="carrier", overrides=_overrides(profile_error_um=10.0))
     rpm = mesh_hz * 60.0 / 68.0
     td = time_domain_response("guo2014-pg-b", rpm, 5000.0, transient_periods=200, steps_per_mesh=4096, **common)
     hb = steady_state("guo2014-pg-b", rpm, 5000.0, options=SteadyOptions(harmonics=12), **common)
