@@ -22,7 +22,11 @@ period-doubled orbits; harmonics at multiples of 1 / (K T)).  --follow-period-do
 period doubling of the curve the period-2T branch is switched to and followed by arclength (until
 it leaves the range or rejoins a T orbit), listed and drawn as a curve of its own ("<curve>,
 period-doubled from <value>", its mesh_periods doubled, other colours); where no 2T orbit is found
-the table says so.
+the table says so.  --follow-branch-points: at each branch point of the curve (a multiplier
+through +1 where the curve goes on: a symmetry-breaking pitchfork, planets answering unequally, or
+a transcritical bifurcation; told from a fold, where the curve turns, on an arclength curve only)
+the bifurcating branch of the same period is switched to and followed on both sides, listed and
+drawn as a curve of its own ("<curve>, branch from the branch point at <value>").
 
 Output: a table per point (speed, mesh frequency, alternating RMS and peak of the loaded mesh
 forces of planet 1 [N], dynamic factor, contact loss, stability), the bifurcations; --json the
@@ -88,6 +92,9 @@ def add_arguments(p) -> None:
     p.add_argument("--follow-period-doubling", action="store_true",
                    help="at each period doubling of the curve switch to the period-2T branch and follow it "
                         "(docs/steady-state.md, \"Subharmonic orbits\")")
+    p.add_argument("--follow-branch-points", action="store_true",
+                   help="at each branch point of the curve (a multiplier through +1 where the curve does not turn) "
+                        "switch to the bifurcating branch and follow it (docs/steady-state.md, \"Branch points\")")
     p.add_argument("--floquet", choices=("sampled", "integrator"), default="sampled",
                    help="monodromy from the sampled Jacobians (fast) or from the compiled stepper (4 n_q RK4 runs a "
                         "point: right where teeth re-enter contact with speed; docs/steady-state.md)")
@@ -189,6 +196,7 @@ def run(args) -> int:
     bar = _bar(args, a, b)
     curves = []
     follow = bool(args.follow_period_doubling)
+    common["follow_branch_points"] = bool(args.follow_branch_points)
     try:
         if args.method == "arclength":
             curves.append(("arclength", frequency_response(gs, (a, b), args.output_torque_Nm, options=options,
@@ -308,6 +316,7 @@ def _run_vary(args) -> int:
     common = dict(input_member=args.input, fixed_member=args.fixed, gravity=args.gravity, **_model_options(args))
     curves = []
     common["follow_period_doubling"] = bool(args.follow_period_doubling)
+    common["follow_branch_points"] = bool(args.follow_branch_points)
     if args.method == "arclength":
         curves.append(("arclength", parameter_response(gs, key, (a, b), speed, args.output_torque_Nm, options=options,
                                                        points=n, **common)))
@@ -336,22 +345,26 @@ def _run_vary(args) -> int:
 
 
 def with_branches(curves) -> list:
-    """The curves and after each the period-2T branches switched to at its period doublings
-    (FrequencyResponse.branches), labelled '<curve>, period-doubled from <value>': in the table, the
-    JSON's "curves" and the picture as curves of their own."""
+    """The curves and after each the branches switched to at its period doublings and branch points
+    (FrequencyResponse.branches), labelled '<curve>, period-doubled from <value>' or '<curve>, branch
+    from the branch point at <value>': in the table, the JSON's "curves" and the picture as curves
+    of their own."""
     out = []
     for label, fr in curves:
         out.append((label, fr))
         for br in fr.branches:
             a, b = br.settings["branch"]["from_parameter"]
-            out.append((f"{label}, period-doubled (2 T) from {0.5 * (a + b):.6g}", br))
+            if br.settings["branch"].get("kind") == "branch-point":
+                out.append((f"{label}, branch from the branch point at {0.5 * (a + b):.6g}", br))
+            else:
+                out.append((f"{label}, period-doubled (2 T) from {0.5 * (a + b):.6g}", br))
     return out
 
 
 def _print_branch_notes(curves) -> None:
     notes = [note for _, fr in curves for note in fr.branch_notes]
     if notes:
-        print("period doubling, branch switching:")
+        print("period doubling / branch point, branch switching:")
         for note in notes:
             print(f"  {note}")
         print()
@@ -411,7 +424,14 @@ def _print_curve(label, fr, key: str | None = None) -> None:
         for bif in fr.bifurcations:
             where = f"{key} = {bif['parameter']:.6g}" if key else \
                 f"{bif['speed_rpm']:.6g} rpm (f_m {bif['mesh_frequency_Hz']:.5g} Hz)"
-            print(f"  {bif['kind']} at {where}")
+            note = ""
+            if bif["kind"] == "fold" and bif.get("turns") is None:
+                note = (" (a multiplier through +1; a sweep cannot tell a fold from a branch point)"
+                        if fr.method == "sweep" else " (a multiplier through +1 at the curve's end: fold or branch point)")
+            elif bif["kind"] == "branch-point":
+                note = (" (a multiplier through +1, the curve goes on: "
+                        + ("stable again)" if bif.get("to_stable") else "a pitchfork or transcritical)"))
+            print(f"  {bif['kind']} at {where}{note}")
     print()
 
 
@@ -448,7 +468,8 @@ _COLOURS = {"sun_planet": "#0072B2", "ring_planet": "#D55E00"}
 _SUB_COLOURS = {"sun_planet": "#009E73", "ring_planet": "#CC79A7"}
 _STYLE = {"arclength": "-", "sweep": "-", "up": "-", "down": "--"}
 _BIFURCATION_MARKERS = {"fold": ("s", "fold"), "period-doubling": ("^", "period doubling"),
-                        "neimark-sacker": ("v", "Neimark-Sacker"), "restabilisation": ("P", "restabilisation")}
+                        "neimark-sacker": ("v", "Neimark-Sacker"), "restabilisation": ("P", "restabilisation"),
+                        "branch-point": ("h", "branch point")}
 
 
 def _metric(p_or_c, metric: str, mesh: int) -> float:

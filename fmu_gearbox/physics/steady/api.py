@@ -265,14 +265,38 @@ class FrequencyResponse:
 
     @property
     def bifurcations(self) -> list[dict]:
+        """Where stability changes between neighbouring points: ``index`` (the first point on the
+        new side), the midpoint's ``parameter``, ``speed_rpm``, ``mesh_frequency_Hz`` and ``kind``:
+        the unstable side's leading multiplier's ('period-doubling', 'neimark-sacker'; 'restabilisation'
+        where the curve regains stability that way) except at a real multiplier through +1: 'fold'
+        where the parameter turns about the two points, 'branch-point' where the curve goes on
+        through it (a symmetry-breaking pitchfork or a transcritical bifurcation; losing or regaining
+        stability alike: ``to_stable`` says which), and ``turns`` (True / False; None where it
+        cannot be told: a sweep, whose points are the requested values in order and which jumps over
+        a fold rather than crossing it, and a bracket at an end of the curve -- reported 'fold',
+        the +1 crossing's label; branching.plus_one_kind)."""
+        from .branching import plus_one_kind
+
         out = []
+        params = [p.parameter for p in self.points]
+        mus = [p.stability.multipliers for p in self.points]
+        zero_modes = int(getattr(getattr(self._problem, "system", None), "zero_modes", 0) or 0)
         for i in range(1, len(self.points)):
             a, b = self.points[i - 1], self.points[i]
             if a.stable != b.stable:
+                unstable = b if a.stable else a
                 kind = b.stability.kind if a.stable else "restabilisation"
+                extra = {}
+                if unstable.stability.kind == "fold":
+                    plus, turns = plus_one_kind(params, mus, i, self.method, zero_modes)
+                    extra = {"turns": turns}
+                    if plus == "branch-point":
+                        kind = plus
+                        extra["to_stable"] = bool(b.stable)
                 out.append({"index": i, "parameter": 0.5 * (a.parameter + b.parameter),
                             "speed_rpm": 0.5 * (a.speed_rpm + b.speed_rpm),
-                            "mesh_frequency_Hz": 0.5 * (a.mesh_frequency_Hz + b.mesh_frequency_Hz), "kind": kind})
+                            "mesh_frequency_Hz": 0.5 * (a.mesh_frequency_Hz + b.mesh_frequency_Hz), "kind": kind,
+                            **extra})
         return out
 
     def to_dict(self, branches: bool = True) -> dict:
@@ -650,7 +674,8 @@ def frequency_response(gearset, speeds_rpm: Sequence[float], output_torque_Nm: f
                        overrides: Mapping | None = None, options: SteadyOptions | None = None,
                        method: str = "arclength", points: int = 100, max_points: int | None = None,
                        progress: Callable[[float], None] | None = None, three_d: bool = False,
-                       housing=None, follow_period_doubling: bool = False) -> FrequencyResponse:
+                       housing=None, follow_period_doubling: bool = False,
+                       follow_branch_points: bool = False) -> FrequencyResponse:
     """The periodic solutions over the input speed (``three_d``, ``housing``: as steady_state's).
 
     ``method='arclength'``: ``speeds_rpm`` = (start, end); pseudo-arclength continuation from
@@ -666,7 +691,10 @@ def frequency_response(gearset, speeds_rpm: Sequence[float], output_torque_Nm: f
     step ahead of a stop, the stretch between a gap (resume.py); SimulationError only where no
     speed converges.  ``progress(speed_rpm)`` is called after each point.
     ``follow_period_doubling``: at each period doubling of the curve the 2T branch is switched to
-    and followed (switch_branch; ``branches``, and ``branch_notes`` where none was found)."""
+    and followed (switch_branch; ``branches``, and ``branch_notes`` where none was found).
+    ``follow_branch_points``: at each branch point (bifurcations' 'branch-point': a multiplier
+    through +1 where the curve goes on) the bifurcating branch of the same period is switched to
+    and followed on both sides (switch_branch; ``branches`` after the 2T ones, ``branch_notes``)."""
     with single_blas_thread():
         fr = _frequency_response(gearset, speeds_rpm, output_torque_Nm, input_member, fixed_member, gravity,
                                  overrides, options, method, points, max_points, progress, three_d, housing)
@@ -674,6 +702,10 @@ def frequency_response(gearset, speeds_rpm: Sequence[float], output_torque_Nm: f
             from .switching import follow_period_doublings
 
             follow_period_doublings(fr)
+        if _flag("follow_branch_points", follow_branch_points):
+            from .switching import follow_branch_points as follow_bps
+
+            follow_bps(fr)
         return fr
 
 
@@ -739,13 +771,14 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
                        overrides: Mapping | None = None, options: SteadyOptions | None = None,
                        method: str = "arclength", points: int = 50, max_points: int | None = None,
                        progress: Callable[[float], None] | None = None, three_d: bool = False,
-                       housing=None, follow_period_doubling: bool = False) -> FrequencyResponse:
+                       housing=None, follow_period_doubling: bool = False,
+                       follow_branch_points: bool = False) -> FrequencyResponse:
     """The periodic solutions at one speed over a parameter (``three_d``, ``housing``: as
     steady_state's): ``key`` = 'output_torque_Nm' or a
     numeric gear-set key ('mesh.sun_planet.backlash_um', 'carrier.bearing_clearance_um', ...);
     ``values`` as frequency_response's speeds (arclength: (start, end); sweep: the values in
     order).  The model is rebuilt for each value (keyed.py); each point's ``parameter`` is its
-    value.  ``follow_period_doubling``: as frequency_response's."""
+    value.  ``follow_period_doubling``, ``follow_branch_points``: as frequency_response's."""
     with single_blas_thread():
         options = _options(options)
         if method not in ("arclength", "sweep"):
@@ -788,6 +821,10 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
             from .switching import follow_period_doublings
 
             follow_period_doublings(fr)
+        if _flag("follow_branch_points", follow_branch_points):
+            from .switching import follow_branch_points as follow_bps
+
+            follow_bps(fr)
         return fr
 
 

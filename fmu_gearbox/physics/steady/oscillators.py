@@ -4,7 +4,9 @@ multi-degree-of-freedom oscillator under harmonic forcing (closed form), a Duffi
 oscillator, the one-mesh caricature of a gear pair with backlash (Kahraman & Singh 1990), and
 that oscillator with the gear kernel's contact law (a damper only in contact, clamped: the
 saltation matrices' test case), and a parametrically excited Duffing oscillator (a period
-doubling and its 2T branch: branch switching's test case).  The
+doubling and its 2T branch: branch switching's test case), and two identical Duffing oscillators
+under the same forcing with a weak spring between them (a symmetry-breaking pitchfork: branch
+switching at a branch point).  The
 parameter p of each is the forcing frequency Omega [rad/s]; the period is 2 pi / Omega."""
 
 from __future__ import annotations
@@ -137,3 +139,36 @@ class ParametricDuffingOscillator(PeriodicSystem):
     def forces(self, t, x, v, p):
         c = np.cos(p * np.asarray(t, float))[:, None]
         return self.force * c - 2.0 * self.zeta * v - (1.0 + self.eps * c) * x - self.alpha * x ** 3
+
+
+class CoupledDuffingOscillators(PeriodicSystem):
+    """Two identical forced Duffing oscillators joined by a weak spring kappa,
+
+        x_i'' + 2 zeta x_i' + x_i + alpha x_i^3 + kappa (x_i - x_j) = f cos(Omega t),  i, j = 1, 2,
+
+    the caricature of identical planets under the same mesh excitation.  The in-phase orbit
+    x_1 = x_2 = X(t) is the single Duffing oscillator's (the spring is not stretched); the
+    antisymmetric perturbation u = x_1 - x_2 obeys the Hill equation
+
+        u'' + 2 zeta u' + (1 + 2 kappa + 3 alpha X(t)^2) u = 0,
+
+    whose stiffness wave at 2 Omega makes a multiplier (over T = 2 pi / Omega) pass +1 with an
+    antisymmetric eigenvector where the in-phase curve does not turn: a symmetry-breaking pitchfork,
+    the asymmetric orbits in mirror pairs (x_1 <-> x_2).  With kappa > 0 the antisymmetric mode is
+    the stiffer, so its instability interval lies a detuning 2 kappa beyond the in-phase one's
+    (docs/steady-state.md, "Branch points"): its edges are on the lower branch just above the
+    jump-up fold and on the middle branch just past the jump-down fold."""
+
+    n_dof = 2
+
+    def __init__(self, zeta=0.02, alpha=0.1, force=0.1, coupling=0.01):
+        self.zeta, self.alpha, self.force, self.kappa = zeta, alpha, force, coupling
+        self.scale = np.full(2, max(abs(force), 1e-12))
+
+    def period(self, p):
+        return 2.0 * np.pi / p
+
+    def forces(self, t, x, v, p):
+        c = self.force * np.cos(p * np.asarray(t, float))[:, None]
+        spring = self.kappa * (x - x[:, ::-1])
+        return c - 2.0 * self.zeta * v - x - self.alpha * x ** 3 - spring
