@@ -196,21 +196,24 @@ def run(args) -> int:
     bar = _bar(args, a, b)
     curves = []
     follow = bool(args.follow_period_doubling)
-    common["follow_branch_points"] = bool(args.follow_branch_points)
+    bps = bool(args.follow_branch_points)
     try:
         if args.method == "arclength":
             curves.append(("arclength", frequency_response(gs, (a, b), args.output_torque_Nm, options=options,
                                                            method="arclength", points=n, progress=bar,
-                                                           follow_period_doubling=follow, **common)))
+                                                           follow_period_doubling=follow, follow_branch_points=bps,
+                                                          **common)))
         else:
             speeds = list(np.linspace(a, b, n))
             curves.append(("up" if args.method == "updown" else "sweep",
                            frequency_response(gs, speeds, args.output_torque_Nm, options=options, method="sweep",
-                                              progress=bar, follow_period_doubling=follow, **common)))
+                                              progress=bar, follow_period_doubling=follow, follow_branch_points=bps,
+                                              **common)))
             if args.method == "updown":
                 curves.append(("down", frequency_response(gs, speeds[::-1], args.output_torque_Nm, options=options,
                                                           method="sweep", progress=bar,
-                                                          follow_period_doubling=follow, **common)))
+                                                          follow_period_doubling=follow, follow_branch_points=bps,
+                                                          **common)))
         curves = with_branches(curves)
         checks = []
         for speed in (np.linspace(a, b, args.check_time_domain) if args.check_time_domain else []):

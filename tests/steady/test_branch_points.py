@@ -195,6 +195,13 @@ def curve():
     return hb, _curve(hb, prob, br.points, "arclength")
 
 
+def plus_side_bifurcations(br, k):
+    """The bifurcations of the switched branch's plus side alone (its points from k on)."""
+    side = FrequencyResponse(br.points[k:], "arclength", "", {})
+    side._problem = br._problem
+    return side.bifurcations
+
+
 def _asymmetry(X):
     return float(np.max(np.abs(X[:, 0] - X[:, 1])))
 
@@ -320,6 +327,12 @@ def test_switching_at_the_branch_point_finds_the_mirror_pair(curve, switched):
     assert max(gaps) < 0.05 * steps
     # ... and not each side itself: unmirrored, the minus side is far from the plus side
     assert np.median([gap(vec(r.coefficients, r.parameter)) for r in minus[2:-2]]) > steps
+    # the switched branch is a curve as any: its own turn (the asymmetric orbits' fold, where they
+    # regain stability) is labelled a fold, and it turns there (the parameter's maximum of the side)
+    own = [b for b in plus_side_bifurcations(br, k) if b.get("turns") is not None]
+    assert own and all(b["kind"] in ("fold", "restabilisation") and b["turns"] for b in own)
+    top = max(r.parameter for r in plus)
+    assert all(abs(b["parameter"] - top) < 1e-3 for b in own)
     # both sides rejoin the curve at the other pitchfork (on the middle branch, the antisymmetric
     # multiplier through +1 again): where the exact Hill multiplier is 1
     for side in info["sides"]:
