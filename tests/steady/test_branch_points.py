@@ -160,6 +160,9 @@ class _Record:
     def mesh_frequency_Hz(self):
         return self.parameter / (2 * np.pi)
 
+    def to_dict(self):
+        return {"parameter": self.parameter, "stability": self.stability.to_dict()}
+
 
 @dataclass
 class _Options:
@@ -390,3 +393,41 @@ def test_the_asymmetric_orbits_against_time_integration(curve, switched):
         growth = np.linalg.norm(pert - base) / np.linalg.norm(kick)
         assert (growth > 1.0) == (not rec.stable)
         assert abs(np.log(growth) / periods - np.log(mu)) < 0.03, (om, mu, growth)
+
+
+def test_follow_branch_points_and_the_refusals(curve, switched):
+    from fmu_gearbox.physics.steady import switching
+
+    hb, fr = curve
+    fold, bp = fr.bifurcations
+    with pytest.raises(fg.ParameterError, match="is a fold .the curve turns there: no other branch meets it"):
+        fg.switch_branch(fr, fold["index"])
+    try:
+        switching.follow_branch_points(fr)
+        assert len(fr.branches) == 1 and fr.branch_notes == []
+        got = fr.branches[0]
+        assert got.settings["branch"]["kind"] == "branch-point" and len(got.points) == len(switched.points)
+        # the same branch again: its orbit is a known branch's, noted, not followed twice
+        switching.follow_branch_points(fr)
+        assert len(fr.branches) == 1 and len(fr.branch_notes) == 1 and "already followed" in fr.branch_notes[0]
+        doc = fr.to_dict()
+        assert doc["period_doubling_notes"] == fr.branch_notes
+        assert doc["bifurcations"][1]["kind"] == "branch-point" and doc["bifurcations"][1]["turns"] is False
+    finally:
+        fr.branches.clear()
+        fr.branch_notes.clear()
+    with pytest.raises(fg.ParameterError, match="follow_branch_points: must be True or False"):
+        fg.frequency_response("guo2014-pg-b", (290.0, 300.0), 5000.0, follow_branch_points="yes")
+
+
+def test_cli_follow_branch_points(capsys):
+    import json
+
+    from fmu_gearbox.cli.main import main
+
+    assert main(["steady", "guo2014-pg-b", "--input", "carrier", "--output-torque-Nm", "5000", "--speed-rpm",
+                 "200:210:2", "--method", "sweep", "--harmonics", "3", "--set", "carrier.bearing_to=housing",
+                 "--follow-branch-points", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    (c,) = doc["curves"].values()          # no +1 crossing here: no branch curve, no notes
+    assert c["bifurcations"] == [] and "period_doubling_notes" not in c

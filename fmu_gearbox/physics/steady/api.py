@@ -695,14 +695,17 @@ def frequency_response(gearset, speeds_rpm: Sequence[float], output_torque_Nm: f
     ``follow_branch_points``: at each branch point (bifurcations' 'branch-point': a multiplier
     through +1 where the curve goes on) the bifurcating branch of the same period is switched to
     and followed on both sides (switch_branch; ``branches`` after the 2T ones, ``branch_notes``)."""
+    # the flags checked before the work (a bad one is the caller's error, named now)
+    doubling, bps = _flag("follow_period_doubling", follow_period_doubling), _flag("follow_branch_points",
+                                                                                   follow_branch_points)
     with single_blas_thread():
         fr = _frequency_response(gearset, speeds_rpm, output_torque_Nm, input_member, fixed_member, gravity,
                                  overrides, options, method, points, max_points, progress, three_d, housing)
-        if _flag("follow_period_doubling", follow_period_doubling):
+        if doubling:
             from .switching import follow_period_doublings
 
             follow_period_doublings(fr)
-        if _flag("follow_branch_points", follow_branch_points):
+        if bps:
             from .switching import follow_branch_points as follow_bps
 
             follow_bps(fr)
@@ -779,6 +782,8 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
     ``values`` as frequency_response's speeds (arclength: (start, end); sweep: the values in
     order).  The model is rebuilt for each value (keyed.py); each point's ``parameter`` is its
     value.  ``follow_period_doubling``, ``follow_branch_points``: as frequency_response's."""
+    doubling, bps = _flag("follow_period_doubling", follow_period_doubling), _flag("follow_branch_points",
+                                                                                   follow_branch_points)
     with single_blas_thread():
         options = _options(options)
         if method not in ("arclength", "sweep"):
@@ -817,11 +822,11 @@ def parameter_response(gearset, key: str, values: Sequence[float], speed_rpm: fl
         settings = _settings(prob, input_member, fixed_member, output_torque_Nm, gravity, overrides, options)
         settings.update({"parameter": key, "speed_rpm": speed})
         fr = _curve(prob, vals, method, points, max_points, progress, settings, "")
-        if _flag("follow_period_doubling", follow_period_doubling):
+        if doubling:
             from .switching import follow_period_doublings
 
             follow_period_doublings(fr)
-        if _flag("follow_branch_points", follow_branch_points):
+        if bps:
             from .switching import follow_branch_points as follow_bps
 
             follow_bps(fr)
