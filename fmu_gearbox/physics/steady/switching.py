@@ -42,8 +42,12 @@ def _bracket(curve, index, branch_points: bool = False):
         if kind == "fold":
             why = ("a sweep cannot tell it from a branch point: an arclength curve can" if curve.method == "sweep"
                    else "the curve turns there: no other branch meets it")
+        elif kind == "restabilisation":
+            why = (f"stability regained through {unstable.stability.kind}"
+                   + (" where the curve turns" if unstable.stability.kind == "fold" else ""))
         else:
-            why = f"the multiplier: {unstable.stability.kind}"
+            why = ("a complex pair through the unit circle: a torus, no orbit of one period"
+                   if unstable.stability.kind == "neimark-sacker" else str(unstable.stability.kind))
         raise ParameterError(f"index {index}: the stability change at {unstable.parameter:.6g} is a {kind} ({why}), "
                              f"not a period doubling (a multiplier through -1) or a branch point (through +1 where "
                              f"the curve goes on)")
