@@ -149,6 +149,94 @@ static inline double face_load_factor(double c, double th, double kt, double k, 
     return sqrt(2.0 * g * b / c);
 }
 
+/* -- the line spring's partial face contact (docs/three-d-dynamics.md "Partial face contact") ------
+ *
+ * A flank (each half of a double helix over its own half face) is a line spring of stiffness k / (2 a)
+ * per unit length over s in [-a, a] with damping c_m / (2 a), compressed by w(s) = c + th s at the rate
+ * r(s) = c' + th' s; a = sqrt(3 k_t / k) (k_t = k tkm: the tilting stiffness, so that full contact is
+ * the flank law and the tilting spring exactly).  The load per unit length is <k w + c_m r>_+ / (2 a)
+ * where w > 0 (the face slices' law per slice, n -> infinity), its potential (k / 4 a) Int <w>_+^2 ds.
+ * With u = |th| a and xi = c / u, partial contact (-u < c < u) has the closed forms
+ *     F_k = k u (1 + xi)^2 / 4,  M_k = k_t th (1 + xi)^2 (2 - xi) / 4,  E = k u^2 (1 + xi)^3 / 12,
+ * full contact (c >= u) F_k = k c, M_k = k_t th, E = k c^2 / 2 + k_t th^2 / 2; F_k = dE/dc, M_k = dE/dth
+ * and their derivatives are continuous across c = u and c = -u.  The damper's share is integrated over
+ * the stretch I of the contact J where the load per length is positive (A + B s > 0, A = k c + c_m c',
+ * B = k th + c_m th'): a piecewise polynomial, 0 as the contact length goes to 0. */
+typedef struct {
+    double F, M;   /* the load [N] and its moment about the face centre [N m] */
+    double Fk;     /* the springs' part of F (unclamped: the profile error's power) [N] */
+    double E, P;   /* the potential [J] and the damper's power (load less spring, times rate) [W] */
+    double khb;    /* peak over mean of the springs' load per length (0: open) */
+} x3_face_t;
+
+/* the integrals of 1, s, s^2 over [x0, x1] */
+static inline void x3_moments(double x0, double x1, double *m) {
+    m[0] = x1 - x0;
+    m[1] = 0.5 * (x1 * x1 - x0 * x0);
+    m[2] = (x1 * x1 * x1 - x0 * x0 * x0) / 3.0;
+}
+
+/* One face (or half face) of half-length a [m], stiffness k [N/m], damping cm [N s/m]; c, th its
+ * centre compression [m] and tilt [rad], r, thr their rates. */
+static void x3_face_law(double c, double th, double r, double thr, double a, double k, double cm, x3_face_t *o) {
+    o->F = o->M = o->Fk = o->E = o->P = o->khb = 0.0;
+    double u = fabs(th) * a;
+    if (!(c + u > 0.0)) return;   /* open */
+    if (!(a > 0.0)) {   /* no tilting stiffness: a point contact, the flank law */
+        double f = k * c + cm * r;
+        o->F = f > 0.0 ? f : 0.0;
+        o->Fk = k * c;
+        o->E = 0.5 * k * c * c;
+        o->P = (o->F - k * c) * r;
+        o->khb = 1.0;
+        return;
+    }
+    double s0 = -a, s1 = a;   /* the contact J */
+    if (u > c) {
+        double xi = c / u, w1 = 1.0 + xi, sz = -c / th;
+        if (th > 0.0) s0 = sz;
+        else s1 = sz;
+        o->Fk = 0.25 * k * u * w1 * w1;
+        o->E = k * u * u * w1 * w1 * w1 / 12.0;
+        o->khb = 4.0 / w1;
+    } else {
+        o->Fk = k * c;
+        o->E = 0.5 * k * c * c + k * a * a * th * th / 6.0;
+        o->khb = 1.0 + u / c;
+    }
+    /* the stretch I of J where the load per length pushes, and J \ I where it is clamped */
+    double A = k * c + cm * r, B = k * th + cm * thr, i0 = s0, i1 = s1, k0 = s0, k1 = s0;
+    if (B > 0.0) {   /* pushes right of -A / B */
+        double sz = -A / B;
+        if (sz > s0) {
+            i0 = sz < s1 ? sz : s1;
+            k1 = i0;
+        }
+    } else if (B < 0.0) {   /* pushes left of -A / B */
+        double sz = -A / B;
+        if (sz < s1) {
+            i1 = sz > s0 ? sz : s0;
+            k0 = i1;
+            k1 = s1;
+        }
+    } else if (!(A > 0.0)) {
+        i1 = s0;
+        k1 = s1;
+    }
+    double m[3], inv = 0.5 / a, pk = 0.0, pc = 0.0;
+    if (i1 > i0) {
+        x3_moments(i0, i1, m);
+        o->F = (A * m[0] + B * m[1]) * inv;
+        o->M = (A * m[1] + B * m[2]) * inv;
+        pc = cm * (r * r * m[0] + 2.0 * r * thr * m[1] + thr * thr * m[2]);
+    }
+    if (k1 > k0) {
+        x3_moments(k0, k1, m);
+        pk = k * (c * r * m[0] + (c * thr + th * r) * m[1] + th * thr * m[2]);
+    }
+    o->P = (pc - pk) * inv;
+}
+
 /* 1: body b's axial spring has play (three_d.axial_gap_m > 0): x3_axial's, not in the remainder */
 static inline int x3_axial_play(const gm_three_d *g, int b) { return g->n_axial_gap && g->axial_gap_m[b] > 0.0; }
 
@@ -265,30 +353,111 @@ static void x3_bore(const gm3_arrays_t *x3, double cs, double sn, double w_c, co
 #define GM3_ALWAYS_INLINE inline
 #endif
 
+/* A line-spring flank's face (docs/three-d-dynamics.md "Partial face contact"): its tilt and rate, a
+ * double helix's half difference and rate, the most the face adds to the centre's compression
+ * (|th| a + |dq|), and, in partial contact (partial 1: x3_line_partial), its moment, difference,
+ * springs' force and face-load factor. */
+typedef struct {
+    double th, thv;              /* the face tilt [rad] and its rate [rad/s] */
+    double dq, dv;               /* double helix: the halves' half-difference compression [m], rate [m/s] */
+    double reach;                /* [m] */
+    double moment, diff, spring, khb;
+    int partial;
+} x3_line_t;
+
+/* The face of planet k's flank (mesh, fl) at (q, v): x3_mesh_body's tilt, in its order of operations
+ * (the elastic ring's out-of-plane part th_el, NULL: none; the lead slope; the runout), a the half
+ * length of the face (of a helix's half face) [m]. */
+static inline void x3_line_tilt(const gm_arrays_t *d, const double *q, const double *v, int k, int mesh, int fl,
+                                const double *th_el, double a, x3_line_t *s) {
+    const gm3_arrays_t *x3 = d->x3;
+    const gm_three_d *g = x3->g;
+    const int gat = x3_gear_at(x3, mesh), pat = x3_planet_at(x3, k), i = 2 * mesh + fl;
+    const double *trow = x3_row(g->tilt_row, k, mesh, fl);
+    double th = oop_dot(trow, q, gat, pat);
+    if (th_el) th += th_el[i];
+    if (g->n_tilt_offset > 0) th += g->tilt_offset[4 * k + i];
+    if (g->n_wobble > 0) th += x3_wobble_dot(d, trow, q, k, mesh);
+    double thv = oop_dot(trow, v, gat, pat);
+    if (th_el) thv += th_el[4 + i];
+    s->th = th;
+    s->thv = thv;
+    s->dq = s->dv = 0.0;
+    if (g->double_helical) {
+        const double *drow = x3_row(g->dh_row, k, mesh, fl);
+        s->dq = oop_dot(drow, q, gat, pat);
+        s->dv = oop_dot(drow, v, gat, pat);
+    }
+    s->reach = fabs(th) * a + fabs(s->dq);
+    s->moment = s->diff = s->spring = s->khb = 0.0;
+    s->partial = 0;
+}
+
+/* 1 when the flank (centre compression comp [m], rate [m/s], stiffness kk, damping cm, half length a)
+ * pushes along its whole face -- every half in contact over its whole face and its load per length
+ * k w + c_m r > 0 at both ends -- where the distributed law is exactly the flank law, the tilting
+ * spring and the double helix's difference spring (flank(), x3_mesh_body): the run takes them, as it
+ * did before partial contact existed. */
+static inline int x3_line_full(int dh, double comp, double rate, double kk, double cm, double a, const x3_line_t *s) {
+    if (!(comp > 0.0) || !(comp >= s->reach)) return 0;
+    double kh = dh ? 0.5 * kk : kk, ch = dh ? 0.5 * cm : cm, edge = fabs(kh * s->th + ch * s->thv) * a;
+    if (!dh) return kh * comp + ch * rate >= edge;
+    return kh * (comp + s->dq) + ch * (rate + s->dv) >= edge && kh * (comp - s->dq) + ch * (rate - s->dv) >= edge;
+}
+
+/* The flank in partial face contact (x3_line_full 0): each half of a double helix (sigma = +1, -1;
+ * centre comp + sigma dq, k / 2, c_m / 2) over its own half face, one helix over the face (x3_face_law).
+ * Returns the flank force [N]; the moment, the halves' difference, the springs' force and the larger
+ * half's face-load factor into s; with energy the potential and the damper power. */
+static double x3_line_partial(int dh, double comp, double rate, double kk, double cm, double a, x3_line_t *s,
+                              double *pe, double *pd, int energy) {
+    const int nh = dh ? 2 : 1;
+    double F = 0.0, M = 0.0, D = 0.0, Fk = 0.0, khb = 0.0;
+    for (int h = 0; h < nh; h++) {
+        double sg = h == 0 ? 1.0 : -1.0;
+        x3_face_t o;
+        x3_face_law(comp + sg * s->dq, s->th, rate + sg * s->dv, s->thv, a, kk / nh, cm / nh, &o);
+        F += o.F;
+        M += o.M;
+        D += sg * o.F;
+        Fk += o.Fk;
+        if (o.khb > khb) khb = o.khb;
+        if (energy) {
+            *pe += o.E;
+            *pd += o.P;
+        }
+    }
+    s->moment = M;
+    s->diff = dh ? D : 0.0;
+    s->spring = Fk;
+    s->khb = khb;
+    s->partial = 1;
+    return F;
+}
+
 /* The meshes' out-of-plane loads of planet k: F (sun A, sun B, ring A, ring B) the flanks' forces
- * [N], kk their contact stiffness (0: open), comp their compressions [m], tkm and tcm per mesh the
- * tilting stiffness per unit mesh stiffness [m^2/rad] and the tilting damping [N m s/rad]; into f
- * (nq) and rec3.  outputs: also the face-load factors and the energy and power of these terms
- * (rows and the run summary read them; a step does not).  extras (a constant at each call,
- * x3_mesh): 0 compiles the double helix, lead errors and runout out, so a set without them runs
- * the code it ran before they existed. */
-static GM3_ALWAYS_INLINE void x3_mesh_body(const gm_arrays_t *d, const double *q, const double *v, int k,
-                                           const double *F, const double *kk, const double *comp,
-                                           const double *tkm, const double *tcm, double *f, double *rec3,
-                                           double *pe, double *pd, int outputs, const int extras,
-                                           const double *th_el, double *mo_el) {
+ * [N], kk their contact stiffness (0: open), comp their compressions [m], S their faces (x3_line_tilt;
+ * in partial contact their loads, x3_line_partial), tkm and tcm per mesh the tilting stiffness per
+ * unit mesh stiffness [m^2/rad] and the tilting damping [N m s/rad]; into f (nq) and rec3.  outputs:
+ * also the face-load factors and the energy and power of these terms (rows and the run summary read
+ * them; a step does not).  extras (a constant at each call, x3_mesh): 0 compiles the double helix
+ * out, so a set without it runs the code it ran before it existed. */
+static GM3_ALWAYS_INLINE void x3_mesh_body(const gm_arrays_t *d, int k, const double *F, const double *kk,
+                                           const double *comp, const x3_line_t *S, const double *tkm,
+                                           const double *tcm, double *f, double *rec3, double *pe, double *pd,
+                                           int outputs, const int extras, double *mo_el) {
     const gm3_arrays_t *x3 = d->x3;
     const gm_three_d *g = x3->g;
     const int n = d->n, pat = x3_planet_at(x3, k), fl_loaded = d->P[P_LOADED_B] > 0.0;
-    /* the optional terms' flags, read once (the stores into f below could alias g for the compiler) */
-    const int dh = extras && g->double_helical, toff = extras && g->n_tilt_offset > 0, wob = extras && g->n_wobble > 0;
+    const int dh = extras && g->double_helical;
     double e = 0.0, p = 0.0;
     for (int mesh = 0; mesh < 2; mesh++) {
         int gat = x3_gear_at(x3, mesh);
         double c_mesh = dh ? d->P[mesh == 0 ? P_CM_S : P_CM_R] : 0.0;
-        double axial = 0.0, moment = 0.0, th_loaded = 0.0;
+        double axial = 0.0, moment = 0.0;
         for (int fl = 0; fl < 2; fl++) {
             int i = 2 * mesh + fl;
+            const x3_line_t *s = S + i;
             const double *trow = x3_row(g->tilt_row, k, mesh, fl);
             if (F[i] != 0.0 && x3->mesh_row_on[4 * k + i]) {   /* a spur flank's row is 0: no out-of-plane load */
                 const double *row = x3_row(g->mesh_row, k, mesh, fl);
@@ -297,42 +466,43 @@ static GM3_ALWAYS_INLINE void x3_mesh_body(const gm_arrays_t *d, const double *q
             }
             if (dh && kk[i] > 0.0) {
                 /* the two helices' half-difference: a spring with the flank's stiffness and damping
-                 * (three_d.py _mesh_rows: the halves in full contact, exactly) */
+                 * (three_d.py _mesh_rows: the halves in full contact, exactly), or the halves' loads */
                 const double *drow = x3_row(g->dh_row, k, mesh, fl);
-                double dq = oop_dot(drow, q, gat, pat), dv = oop_dot(drow, v, gat, pat);
-                double fd = kk[i] * dq + c_mesh * dv;
+                double fd = s->partial ? s->diff : kk[i] * s->dq + c_mesh * s->dv;
                 oop_add(drow, -fd, f, gat, pat);
                 axial -= fd * drow[3];
-                e += 0.5 * kk[i] * dq * dq;
-                p += c_mesh * dv * dv;
+                if (!s->partial) {
+                    e += 0.5 * kk[i] * s->dq * s->dq;
+                    p += c_mesh * s->dv * s->dv;
+                }
             }
-            /* the face tilt (with the flank's constant face slope: lead error), needed in contact and
-             * for the loaded flank's face-load factor */
-            if (!(kk[i] > 0.0) && !(outputs && fl == fl_loaded)) continue;
-            double th = oop_dot(trow, q, gat, pat);
-            if (th_el) th += th_el[i];   /* the elastic ring's out-of-plane modes (gm_ring_oop.h) */
-            if (toff) th += g->tilt_offset[4 * k + i];
-            if (wob) th += x3_wobble_dot(d, trow, q, k, mesh);
-            if (fl == fl_loaded) th_loaded = th;
             if (kk[i] > 0.0) {
-                /* the tilting stiffness follows the flank's stiffness wave and acts only in contact */
-                double kt = kk[i] * tkm[mesh], ct = tcm[mesh], thv = oop_dot(trow, v, gat, pat);
-                if (th_el) thv += th_el[4 + i];
-                double mo = kt * th + ct * thv;
+                /* full contact: the tilting stiffness follows the flank's stiffness wave; partial: the
+                 * distributed load's moment (its energy and power counted with its force) */
+                double mo;
+                if (s->partial) {
+                    mo = s->moment;
+                } else {
+                    double kt = kk[i] * tkm[mesh], ct = tcm[mesh], th = s->th, thv = s->thv;
+                    mo = kt * th + ct * thv;
+                    e += 0.5 * kt * th * th;
+                    p += ct * thv * thv;
+                }
                 if (mo_el) mo_el[i] = mo;
                 oop_add(trow, -mo, f, gat, pat);
                 moment += mo;
-                e += 0.5 * kt * th * th;
-                p += ct * thv * thv;
             }
         }
         rec3[mesh * n + k] = axial;
         rec3[(2 + mesh) * n + k] = moment;
         if (outputs) {
+            int il = 2 * mesh + fl_loaded;
             double kt0 = g->tilt_stiffness_Nm_per_rad[mesh];
-            rec3[(4 + mesh) * n + k] = face_load_factor(comp[2 * mesh + fl_loaded], th_loaded,
-                                                        g->n_face_tilt ? g->face_tilt_stiffness_Nm_per_rad[mesh] : kt0,
-                                                        x3->k_mean[mesh], g->face_width_m[mesh]);
+            rec3[(4 + mesh) * n + k] =
+                S[il].partial ? S[il].khb
+                              : face_load_factor(comp[il], S[il].th,
+                                                 g->n_face_tilt ? g->face_tilt_stiffness_Nm_per_rad[mesh] : kt0,
+                                                 x3->k_mean[mesh], g->face_width_m[mesh]);
         }
     }
     if (outputs) {
@@ -341,18 +511,15 @@ static GM3_ALWAYS_INLINE void x3_mesh_body(const gm_arrays_t *d, const double *q
     }
 }
 
-/* th_el (NULL: none): the elastic ring's out-of-plane part of the four flanks' face tilts and then
- * of their rates (only the ring flanks' are nonzero); mo_el: the flanks' tilting moments out (0 for
- * a flank out of contact) */
-static GM3_ALWAYS_INLINE void x3_mesh(const gm_arrays_t *d, const double *q, const double *v, int k, const double *F,
-                                      const double *kk, const double *comp, const double *tkm, const double *tcm,
-                                      double *f, double *rec3, double *pe, double *pd, int outputs,
-                                      const double *th_el, double *mo_el) {
-    const gm_three_d *g = d->x3->g;
-    if (g->double_helical || g->n_tilt_offset || g->n_wobble)
-        x3_mesh_body(d, q, v, k, F, kk, comp, tkm, tcm, f, rec3, pe, pd, outputs, 1, th_el, mo_el);
+/* mo_el (NULL: none): the flanks' tilting moments out (0 for a flank out of contact), for the
+ * elastic ring's out-of-plane modes */
+static GM3_ALWAYS_INLINE void x3_mesh(const gm_arrays_t *d, int k, const double *F, const double *kk,
+                                      const double *comp, const x3_line_t *S, const double *tkm, const double *tcm,
+                                      double *f, double *rec3, double *pe, double *pd, int outputs, double *mo_el) {
+    if (d->x3->g->double_helical)
+        x3_mesh_body(d, k, F, kk, comp, S, tkm, tcm, f, rec3, pe, pd, outputs, 1, mo_el);
     else
-        x3_mesh_body(d, q, v, k, F, kk, comp, tkm, tcm, f, rec3, pe, pd, outputs, 0, th_el, mo_el);
+        x3_mesh_body(d, k, F, kk, comp, S, tkm, tcm, f, rec3, pe, pd, outputs, 0, mo_el);
 }
 
 /* -- face-sliced meshes (three_d.face_slices = n >= 2; docs/three-d-dynamics.md) -------------
@@ -472,8 +639,9 @@ static void x3_mesh_sliced(const gm_arrays_t *d, int k, const double *F, const x
     }
 }
 
-/* 1 when every slice of planet k's flank (mesh, fl) with centre compression comp [m] touches at q:
- * the slices are then exactly the line spring, whose step averages (gm_sample_forces,
+/* 1 when every slice of planet k's flank (mesh, fl) with centre compression comp [m] touches at q
+ * (the line spring: its whole face, x3_line_tilt's reach |th| a + |dq|, without an elastic ring's
+ * out-of-plane tilt): the flank is then the flank law k c, whose step averages (gm_sample_forces,
  * gm_evaluate_sampled) and damper correction (loaded_forces_at) the rows of stepped waves take. */
 static int x3_full_face(const gm_arrays_t *d, const double *q, int k, int mesh, int fl, double comp) {
     const gm3_arrays_t *x3 = d->x3;
@@ -483,7 +651,10 @@ static int x3_full_face(const gm_arrays_t *d, const double *q, int k, int mesh, 
     double th = oop_dot(trow, q, gat, pat);   /* x3_slice_tilt's tilt and reach, without the rates */
     if (g->n_tilt_offset) th += g->tilt_offset[4 * k + 2 * mesh + fl];
     if (g->n_wobble) th += x3_wobble_dot(d, trow, q, k, mesh);
-    double reach = fabs(th) * x3->slice_s[mesh][x3->slices - 1];
+    double reach = fabs(th) * (x3->slices ? x3->slice_s[mesh][x3->slices - 1]
+                                          : x3->k_mean[mesh] > 0.0
+                                                ? sqrt(3.0 * g->tilt_stiffness_Nm_per_rad[mesh] / x3->k_mean[mesh])
+                                                : 0.0);
     if (g->double_helical) reach += fabs(oop_dot(x3_row(g->dh_row, k, mesh, fl), q, gat, pat));
     return comp - reach > 0.0;
 }
@@ -949,6 +1120,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
      * the run summary only (a step reads none of them) */
     int out3 = x3 && (want_rec || x3->outputs_always);
     double tkm3[2] = {0.0, 0.0}, tcm3[2] = {0.0, 0.0};   /* x3_mesh_body's, once per evaluation */
+    double ha3[2] = {0.0, 0.0};   /* the line spring's half face a = sqrt(3 tkm) [m] (x3_face_law) */
     /* The energy and power (rec's R_PE, R_PDISS) are read by rows and the run summary only: the 3-D
      * instance sums them only for those (the planar instance always, as before: a constant 1) */
     const int energy = !three_d || out3;
@@ -962,6 +1134,8 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
     /* face-sliced meshes (x3_slices): a constant of the instance (three_d 2: sliced, 1: the line
      * springs, as before), tested at run time only in the 3-D elastic-ring instance (three_d 3) */
     const int sl = three_d == 2 || ((three_d == 3 || three_d == 4) && x3->slices);
+    const int ln = x3 && !sl;   /* the line springs: partial face contact (x3_line_partial) */
+    const int dh3 = x3 && x3->g->double_helical;
     /* the 3-D model on a flexible housing (three_d 4, evaluate_3d_housing): a seated member's in-plane
      * support zero is its seat's x, y (a rigid bore: both stations move with it), turned into the
      * carrier frame, hq: q0 x, y, their carrier-frame rate q0', the seat's housing-frame rate in
@@ -993,6 +1167,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         for (int mesh = 0; mesh < 2; mesh++) {
             tkm3[mesh] = x3->g->tilt_stiffness_Nm_per_rad[mesh] / x3->k_mean[mesh];
             tcm3[mesh] = P[mesh == 0 ? P_CM_S : P_CM_R] * tkm3[mesh];
+            ha3[mesh] = sqrt(3.0 * tkm3[mesh]);
         }
         /* the planar and out-of-plane coordinates (an elastic ring's modes follow them: gm_model.c) */
         memset(f3, 0, sizeof(double) * (x3->nqp + x3->n3));
@@ -1088,6 +1263,8 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         double fk4[4] = {0.0, 0.0, 0.0, 0.0};   /* the flanks' spring forces (the profile error's power) */
         x3_slice_t S3[4];   /* face slices: each flank's tilt and loads (sun A, sun B, ring A, ring B) */
         if (sl) memset(S3, 0, sizeof(S3));
+        x3_line_t T3[4];    /* line springs: each flank's face (x3_line_tilt) */
+        double th_el[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};   /* the elastic ring's part of the tilts */
         gmr_sums rs;   /* elastic ring: its deflection at this planet's mesh point */
         double ring_d = 0.0, ring_dv = 0.0, ring_b = 0.0, ring_bv = 0.0;
         if (xr) {
@@ -1107,6 +1284,10 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
             vel_r += os.cv[0];
             ring_b -= os.c[1];   /* the back flank's compression is -(del_rb + b) */
             ring_bv -= os.cv[1];
+            th_el[2] = os.t[0];   /* the ring's twist and slope tilt the ring flanks' faces */
+            th_el[3] = os.t[1];
+            th_el[6] = os.tv[0];
+            th_el[7] = os.tv[1];
         }
         if (x3) {
             del_s += x3_flank(d, q, k, 0, 0);
@@ -1118,60 +1299,72 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 del_r += x3_flank_runout(d, q, k, 1, 0);
             }
         }
+        if (ln) x3_line_tilt(d, q, v, k, 0, 0, oop ? th_el : NULL, ha3[0], &T3[0]);   /* line: while its face touches */
         if (ba_s >= 0.0) {
             double da = del_s - ba_s;
             if (sl) x3_slice_tilt(d, q, v, k, 0, 0, &S3[0]);   /* sliced: in contact while any slice is */
-            if (sl ? da + S3[0].reach > 0.0 || always : da > 0.0 || always) {
+            if (sl || ln ? da + (sl ? S3[0].reach : T3[0].reach) > 0.0 || always : da > 0.0 || always) {
                 double kk = ks && !loaded_b && !isnan(ks[k]) ? ks[k] : gm_lookup(KT + K_SUN * m, m, ts);
-                f_sd = sl ? x3_slices(x3, 0, da, vel_s, kk, c_s, always, &S3[0], &pe, &pd, energy)
-                          : flank(da, vel_s, kk, c_s, always, &pe, &pd, energy);
+                if (sl) f_sd = x3_slices(x3, 0, da, vel_s, kk, c_s, always, &S3[0], &pe, &pd, energy);
+                else if (ln && !always && !x3_line_full(dh3, da, vel_s, kk, c_s, ha3[0], &T3[0]))
+                    f_sd = x3_line_partial(dh3, da, vel_s, kk, c_s, ha3[0], &T3[0], &pe, &pd, energy);
+                else f_sd = flank(da, vel_s, kk, c_s, always, &pe, &pd, energy);
                 kk3[0] = kk;
-                fk4[0] = sl ? S3[0].spring : kk * da;
+                fk4[0] = sl ? S3[0].spring : ln && T3[0].partial ? T3[0].spring : kk * da;
             }
         }
+        if (ln) x3_line_tilt(d, q, v, k, 1, 0, oop ? th_el : NULL, ha3[1], &T3[2]);
         if (ba_r >= 0.0) {
             double da = del_r - ba_r;
             if (sl) x3_slice_tilt(d, q, v, k, 1, 0, &S3[2]);
-            if (sl ? da + S3[2].reach > 0.0 || always : da > 0.0 || always) {
+            if (sl || ln ? da + (sl ? S3[2].reach : T3[2].reach) > 0.0 || always : da > 0.0 || always) {
                 double kk = ks && !loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_lookup(KT + K_RING * m, m, tr);
-                f_rd = sl ? x3_slices(x3, 1, da, vel_r, kk, c_r, always, &S3[2], &pe, &pd, energy)
-                          : flank(da, vel_r, kk, c_r, always, &pe, &pd, energy);
+                if (sl) f_rd = x3_slices(x3, 1, da, vel_r, kk, c_r, always, &S3[2], &pe, &pd, energy);
+                else if (ln && !always && !x3_line_full(dh3, da, vel_r, kk, c_r, ha3[1], &T3[2]))
+                    f_rd = x3_line_partial(dh3, da, vel_r, kk, c_r, ha3[1], &T3[2], &pe, &pd, energy);
+                else f_rd = flank(da, vel_r, kk, c_r, always, &pe, &pd, energy);
                 kk3[2] = kk;
-                fk4[2] = sl ? S3[2].spring : kk * da;
+                fk4[2] = sl ? S3[2].spring : ln && T3[2].partial ? T3[2].spring : kk * da;
             }
         }
         double esbx = L[L_ESB_X], esby = L[L_ESB_Y];
         double del_sb = esbx * xs_m + esby * ys_m + rz * sa_s - re * ca_s + rot_s - te_s;
         if (x3) del_sb -= x3_flank(d, q, k, 0, 1) + (wob3 ? x3_flank_runout(d, q, k, 0, 1) : 0.0);   /* the back flank's compression is -(del_sb + b) */
+        if (ln) x3_line_tilt(d, q, v, k, 0, 1, oop ? th_el : NULL, ha3[0], &T3[1]);
         if (b_s >= 0.0) {
             double pen = -(del_sb + b_s);
             if (sl) x3_slice_tilt(d, q, v, k, 0, 1, &S3[1]);
-            if (sl ? pen + S3[1].reach > 0.0 || always : pen > 0.0 || always) {
+            if (sl || ln ? pen + (sl ? S3[1].reach : T3[1].reach) > 0.0 || always : pen > 0.0 || always) {
                 double vel_sb = esbx * v[6] + esby * v[7] + zv * sa_s - ev * ca_s + rotv_s;
                 if (x3) vel_sb -= x3_flank(d, v, k, 0, 1);
                 double kb = P[P_KB_S] * (ks && loaded_b && !isnan(ks[k]) ? ks[k] : gm_lookup(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB]));
-                f_sb = sl ? x3_slices(x3, 0, pen, -vel_sb, kb, c_s, always, &S3[1], &pe, &pd, energy)
-                          : flank(pen, -vel_sb, kb, c_s, always, &pe, &pd, energy);
+                if (sl) f_sb = x3_slices(x3, 0, pen, -vel_sb, kb, c_s, always, &S3[1], &pe, &pd, energy);
+                else if (ln && !always && !x3_line_full(dh3, pen, -vel_sb, kb, c_s, ha3[0], &T3[1]))
+                    f_sb = x3_line_partial(dh3, pen, -vel_sb, kb, c_s, ha3[0], &T3[1], &pe, &pd, energy);
+                else f_sb = flank(pen, -vel_sb, kb, c_s, always, &pe, &pd, energy);
                 kk3[1] = kb;
-                fk4[1] = sl ? S3[1].spring : kb * pen;
+                fk4[1] = sl ? S3[1].spring : ln && T3[1].partial ? T3[1].spring : kb * pen;
             }
         }
         double erbx = L[L_ERB_X], erby = L[L_ERB_Y];
         double del_rb = erbx * xr_m + erby * yr_m - rz * sa_r - re * ca_r + rot_r - te_r;
         if (x3) del_rb -= x3_flank(d, q, k, 1, 1) + (wob3 ? x3_flank_runout(d, q, k, 1, 1) : 0.0);
         if (xr) del_rb += ring_b;
+        if (ln) x3_line_tilt(d, q, v, k, 1, 1, oop ? th_el : NULL, ha3[1], &T3[3]);
         if (b_r >= 0.0) {
             double pen = -(del_rb + b_r);
             if (sl) x3_slice_tilt(d, q, v, k, 1, 1, &S3[3]);
-            if (sl ? pen + S3[3].reach > 0.0 || always : pen > 0.0 || always) {
+            if (sl || ln ? pen + (sl ? S3[3].reach : T3[3].reach) > 0.0 || always : pen > 0.0 || always) {
                 double vel_rb = erbx * v[3] + erby * v[4] - zv * sa_r - ev * ca_r + rotv_r;
                 if (x3) vel_rb -= x3_flank(d, v, k, 1, 1);
                 if (xr) vel_rb += ring_bv;
                 double kb = P[P_KB_R] * (ks && loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_lookup(KT + K_RING_BACK * m, m, tau_r - L[L_GRB]));
-                f_rb = sl ? x3_slices(x3, 1, pen, -vel_rb, kb, c_r, always, &S3[3], &pe, &pd, energy)
-                          : flank(pen, -vel_rb, kb, c_r, always, &pe, &pd, energy);
+                if (sl) f_rb = x3_slices(x3, 1, pen, -vel_rb, kb, c_r, always, &S3[3], &pe, &pd, energy);
+                else if (ln && !always && !x3_line_full(dh3, pen, -vel_rb, kb, c_r, ha3[1], &T3[3]))
+                    f_rb = x3_line_partial(dh3, pen, -vel_rb, kb, c_r, ha3[1], &T3[3], &pe, &pd, energy);
+                else f_rb = flank(pen, -vel_rb, kb, c_r, always, &pe, &pd, energy);
                 kk3[3] = kb;
-                fk4[3] = sl ? S3[3].spring : kb * pen;
+                fk4[3] = sl ? S3[3].spring : ln && T3[3].partial ? T3[3].spring : kb * pen;
             }
         }
         if (has_te && energy) {
@@ -1192,15 +1385,14 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 x3_mesh_sliced(d, k, F, S3, f3, rec3, out3);
             } else {
                 double comp[4] = {del_s - ba_s, -(del_sb + b_s), del_r - ba_r, -(del_rb + b_r)};
-                if (oop) {   /* the ring's twist and slope tilt the ring flanks' faces; their moments load it */
-                    double th_el[8] = {0.0, 0.0, os.t[0], os.t[1], 0.0, 0.0, os.tv[0], os.tv[1]};
+                if (oop) {   /* the ring's twist and slope tilt the ring flanks' faces (th_el); their moments load it */
                     double mo_el[4] = {0.0, 0.0, 0.0, 0.0};
-                    x3_mesh(d, q, v, k, F, kk3, comp, tkm3, tcm3, f3, rec3, &pe, &pd, out3, th_el, mo_el);
+                    x3_mesh(d, k, F, kk3, comp, T3, tkm3, tcm3, f3, rec3, &pe, &pd, out3, mo_el);
                     q_ring += gmo_load(xr, orow, &os, F + 2, mo_el + 2, fe + xr->nip);
                     recr[2 * n + k] = os.w;
                     recr[3 * n + k] = os.phi;
                 } else {
-                    x3_mesh(d, q, v, k, F, kk3, comp, tkm3, tcm3, f3, rec3, &pe, &pd, out3, NULL, NULL);
+                    x3_mesh(d, k, F, kk3, comp, T3, tkm3, tcm3, f3, rec3, &pe, &pd, out3, NULL);
                 }
             }
         }
@@ -1944,7 +2136,7 @@ static void loaded_forces_at(const gm_arrays_t *d, const double *q, const double
                              const double *ks) {
     const double *P = d->P;
     const int n = d->n, m = d->m, loaded_b = P[P_LOADED_B] > 0.0;
-    const int sliced = d->x3 && d->x3->slices;   /* face slices (x3_full_face) */
+    const int sliced = d->x3 != NULL;   /* 3-D: face slices or partial face contact (x3_full_face) */
     for (int mesh = 0; mesh < 2; mesh++) {
         double offset = mesh == 0 ? (loaded_b ? P[P_B_S] : P[P_BA_S]) : (loaded_b ? P[P_B_R] : P[P_BA_R]);
         if (offset < 0.0) continue;
@@ -2017,7 +2209,7 @@ void gm_sample_forces(const gm_arrays_t *d, const double *q, const double *v, do
     const double *P = d->P;
     const int n = d->n, loaded_b = P[P_LOADED_B] > 0.0, always = P[P_ALWAYS] > 0.0;
     if (!(h > 0.0)) return;
-    const int sliced = d->x3 && d->x3->slices;   /* face slices (x3_full_face) */
+    const int sliced = d->x3 != NULL;   /* 3-D: face slices or partial face contact (x3_full_face) */
     for (int mesh = 0; mesh < 2; mesh++) {
         double offset = mesh == 0 ? (loaded_b ? P[P_B_S] : P[P_BA_S]) : (loaded_b ? P[P_B_R] : P[P_BA_R]);
         int table = mesh == 0 ? (loaded_b ? K_SUN_BACK : K_SUN) : (loaded_b ? K_RING_BACK : K_RING);
@@ -2060,7 +2252,7 @@ void gm_evaluate_sampled(const gm_arrays_t *d, const double *q, const double *v,
     for (int i = 0; i < 2 * n; i++) ks[i] = NAN;
     /* face slices: the step average below is the line spring's (its stiffness from the centre
      * compression); a sliced flank in partial face contact is not, so it keeps the instant's */
-    const int sliced = d->x3 && d->x3->slices;
+    const int sliced = d->x3 != NULL;
     for (int mesh = 0; mesh < 2 && h > 0.0; mesh++) {
         double offset = mesh == 0 ? (loaded_b ? P[P_B_S] : P[P_BA_S]) : (loaded_b ? P[P_B_R] : P[P_BA_R]);
         int table = mesh == 0 ? (loaded_b ? K_SUN_BACK : K_SUN) : (loaded_b ? K_RING_BACK : K_RING);

@@ -17,11 +17,14 @@ What is in it:
   the out-of-plane row, c = delta_planar + s . q_oop (+ the runout's tilt), and carries the planar flank
   law (backlash, contact loss, the stiffness tables, damping, a contact never pulls); its force F loads
   the out-of-plane coordinates with -F s;
-* a flank in contact carries the tilting spring k_tilt k(t) / k_mean on its face tilt
-  theta_w = w . (theta_gear - theta_planet) (+ a lead slope, + the runout) and its damper
-  c_m k_tilt / k_mean; a double helix adds its half-difference spring k(t) (d . q) with the flank's
-  damper; the centre of stiffness is in the rows; or, with ``face_slices`` = n, each flank (each helix)
-  is n unilateral springs along the face in their place;
+* a flank is a line spring along its face (each half of a double helix along its own half face,
+  k(t) / 2 each): k(t) / (2 a) per unit length over s in [-a, a], a = sqrt(3 k_tilt / k_mean), compressed
+  by c + theta_w s (theta_w = w . (theta_gear - theta_planet) + a lead slope + the runout; the halves'
+  centres c +/- d . q), with the damper c_m / (2 a) per unit length, its load per length clamped at 0
+  (docs/three-d-dynamics.md "Partial face contact": :func:`line_face`).  Pushing along the whole face it
+  is the flank law, the tilting spring k_tilt k(t) / k_mean with its damper c_m k_tilt / k_mean and a
+  double helix's half-difference spring k(t) (d . q) exactly; the centre of stiffness is in the rows; or,
+  with ``face_slices`` = n, each flank (each helix) is n unilateral springs along the face in their place;
 * the supports: the planar radial bearing at the mass centre (housing axes, clearance), or, with
   ``station_clearance_um``, the radial bearing at the two stations with their own dead zones; the
   linear remainder K_b3d - K_b(planar) (axial, tilting, station coupling) with its damping; the axial
@@ -202,6 +205,67 @@ def _face_load_factor(c, th, kt, k, b):
     return math.sqrt(2.0 * g * b / c)
 
 
+def line_face(c, th, r, thr, a, k, cm) -> dict:
+    """One face (a double helix's half face) of the line spring in partial or full contact
+    (docs/three-d-dynamics.md "Partial face contact"): stiffness k / (2 a) [N/m per m] and damping
+    cm / (2 a) per unit length over s in [-a, a] [m], compression w(s) = c + th s [m] at the rate
+    r(s) = r + thr s, the load per length <k w + cm r>_+ / (2 a) where w > 0.  Returns F [N], its
+    moment M about the centre [N m], the springs' part Fk [N] (unclamped), the potential E =
+    (k / 4 a) Int <w>_+^2 ds [J], the damper power P = Int (load - k w / 2 a) r ds [W] and khb, the
+    springs' peak over mean load per length (0: open).  With u = |th| a, xi = c / u: partial contact
+    (|c| < u) Fk = k u (1 + xi)^2 / 4, E = k u^2 (1 + xi)^3 / 12, khb = 4 / (1 + xi); full (c >= u)
+    Fk = k c, E = k c^2 / 2 + k a^2 th^2 / 6, khb = 1 + u / c."""
+    out = dict(F=0.0, M=0.0, Fk=0.0, E=0.0, P=0.0, khb=0.0)
+    u = abs(th) * a
+    if not c + u > 0.0:
+        return out
+    if not a > 0.0:   # no tilting stiffness: a point contact (the flank law)
+        f = max(k * c + cm * r, 0.0)
+        return dict(F=f, M=0.0, Fk=k * c, E=0.5 * k * c * c, P=(f - k * c) * r, khb=1.0)
+    lo, hi = -a, a     # the contact: where c + th s > 0
+    if u > c:
+        xi = c / u
+        if th > 0.0:
+            lo = -c / th
+        else:
+            hi = -c / th
+        out.update(Fk=k * u * (1 + xi) ** 2 / 4.0, E=k * u * u * (1 + xi) ** 3 / 12.0, khb=4.0 / (1 + xi))
+    else:
+        out.update(Fk=k * c, E=0.5 * k * c * c + k * a * a * th * th / 6.0, khb=1.0 + u / c)
+
+    # the load per length (A + B s) / 2 a is a straight line: it pushes on the part of the contact on
+    # one side of -A / B
+    A, B = k * c + cm * r, k * th + cm * thr
+    if B > 0.0:
+        push = (min(max(-A / B, lo), hi), hi)
+    elif B < 0.0:
+        push = (lo, max(min(-A / B, hi), lo))
+    else:
+        push = (lo, hi) if A > 0.0 else (lo, lo)
+
+    def integral(poly, span):   # Int over span of a polynomial in s (coefficients, lowest first)
+        x0, x1 = span
+        return sum(cf * (x1 ** (i + 1) - x0 ** (i + 1)) / (i + 1) for i, cf in enumerate(poly))
+
+    load, w_, rate_ = np.array([A, B]), np.array([c, th]), np.array([r, thr])
+    out["F"] = integral(load, push) / (2 * a)
+    out["M"] = integral(np.convolve(load, [0.0, 1.0]), push) / (2 * a)
+    # the damper's power: cm r^2 where it pushes, -k w r where the clamp holds it at 0
+    clamped = (lo, push[0]) if push[0] > lo else (push[1], hi)
+    out["P"] = (cm * integral(np.convolve(rate_, rate_), push)
+                - k * integral(np.convolve(w_, rate_), clamped)) / (2 * a)
+    return out
+
+
+def _pushes_everywhere(c, r, th, thv, dq, dv, a, k, cm, halves) -> bool:
+    """Every half touches along its whole face (c +/- dq >= |th| a) and its load per length pushes at
+    both ends: there the distributed law is the flank law with the tilting and difference springs."""
+    if not (c > 0.0 and c >= abs(th) * a + abs(dq)):
+        return False
+    edge = abs(k * th + cm * thv) * a
+    return all(k * (c + sg * dq) + cm * (r + sg * dv) >= edge for sg in halves)
+
+
 def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
     """Accelerations and recorded values of the 3-D model at one state (q, v: 6 (N + 3) each, tref: the
     three reference angles, U: the inputs, layout.U_*).  ``data``: the planar arrays (KernelData);
@@ -341,6 +405,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
              ("ring", "B"): "delta_ring_b"}
     rec = {key: np.zeros(n) for key in list(keys.values()) + list(dkeys.values())}
     axial_mesh, tilt_moment, khb = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+    partial = np.zeros((n, 2, 2), dtype=bool)   # the line springs' flanks in partial face contact
     planet_force = np.zeros((n, 3))   # the planets' in-plane internal loads: f_r, f_t, spin torque
     for k in range(n):
         i0 = L.planet_dof(k)
@@ -412,11 +477,41 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
                     f3[gat:gat + 3] += f_oop[:3]
                     f3[pat:pat + 3] += f_oop[3:]
                     continue
+                dq, dv = drow @ x_oop, drow @ v_oop
+                a_half = math.sqrt(3.0 * d3.tilt_stiffness[mi] / d3.k_mean[mi])
+                halves = (1.0, -1.0) if d3.helices == 2 else (1.0,)
+                reach = abs(th) * a_half + abs(dq)
+                full = always or _pushes_everywhere(comp, rate, th, thv, dq, dv, a_half, kf / len(halves),
+                                                    cm / len(halves), halves)
                 if fl == loaded:
-                    khb[k, mi] = _face_load_factor(comp, th, d3.face_tilt_stiffness[mi], d3.k_mean[mi],
-                                                   d3.face_width[mi])
-                if off < 0.0 or not (comp > 0.0 or always):
+                    khb[k, mi] = (_face_load_factor(comp, th, d3.face_tilt_stiffness[mi], d3.k_mean[mi],
+                                                    d3.face_width[mi]) if full or off < 0.0 or not comp + reach > 0.0 else
+                                  max(line_face(comp + sg * dq, th, 0.0, 0.0, a_half, 1.0, 0.0)["khb"]
+                                      for sg in halves))
+                if off < 0.0 or not (comp + reach > 0.0 or always):
                     continue   # no such flank, or open
+                if not full:
+                    # partial face contact: each half over its own half face
+                    partial[k, mi, fi] = True
+                    F = M = D = spring = 0.0
+                    for sg in halves:
+                        o = line_face(comp + sg * dq, th, rate + sg * dv, thv, a_half, kf / len(halves),
+                                      cm / len(halves))
+                        F, M, D, spring = F + o["F"], M + o["M"], D + sg * o["F"], spring + o["Fk"]
+                        pe += o["E"]
+                        pd += o["P"]
+                    p_ext += te_sign * spring * te_rate
+                    rec[keys[(mesh, fl)]][k] = F
+                    f_gear[j] -= F * grad[:2]
+                    q_gear[j] -= F * grad[2]
+                    planet_force[k] -= F * grad[3:]
+                    D = D if d3.helices == 2 else 0.0
+                    f_oop = -F * row - M * trow - D * drow
+                    tilt_moment[k, mi] += M
+                    axial_mesh[k, mi] += -F * row[3] - D * drow[3]
+                    f3[gat:gat + 3] += f_oop[:3]
+                    f3[pat:pat + 3] += f_oop[3:]
+                    continue
                 F = kf * comp + cm * rate
                 if F < 0.0 and not always:
                     F = 0.0    # a contact cannot pull
@@ -430,7 +525,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
                 planet_force[k] -= F * grad[3:]
                 # out of the plane: -F s, the axial mesh force on the planet among them
                 f_oop = -F * row
-                # the tilting spring and damper (follow the flank's stiffness wave, only in contact)
+                # pushing along the whole face: the tilting spring and damper (following the stiffness wave)
                 kt = d3.tilt_stiffness[mi] * kf / d3.k_mean[mi]
                 ct = cm * d3.tilt_stiffness[mi] / d3.k_mean[mi]
                 M = kt * th + ct * thv
@@ -439,7 +534,6 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
                 pd += ct * thv * thv
                 tilt_moment[k, mi] += M
                 # a double helix: the halves' half-difference spring with the flank's stiffness and damper
-                dq, dv = drow @ x_oop, drow @ v_oop
                 fd = kf * dq + cm * dv
                 f_oop -= fd * drow
                 pe += 0.5 * kf * dq * dq
@@ -625,6 +719,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
         "bearing_radial": -bearing[:, 0], "bearing_tangential": -bearing[:, 1], "shaft": shaft,
         "kinetic_energy": ke, "potential_energy": pe, "external_power": p_ext, "dissipated_power": pd,
         "axial_mesh_force": axial_mesh, "tilting_moment": tilt_moment, "face_load_factor": khb,
+        "partial_face_contact": partial,
         "station_force": station_force, "axial_support_force": axial_force,
     })
     return a, rec

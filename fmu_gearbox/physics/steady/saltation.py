@@ -23,6 +23,16 @@ the state at any time), and the model is asked for each piece of S: the accelera
 sides of the surface (the model's own force law, whatever its clamp), the compression's gradient
 (forward differences: c is linear in x but for the error's dependence on the mesh clock) and its
 rate along the orbit.  Nothing here knows the mass matrix or the flank's row.
+
+The 3-D line spring (docs/three-d-dynamics.md "Partial face contact") is a flank law of the same kind
+along the face: the load per unit length <k w + c_m r>_+ / (2 a) where the compression w(s) = c + th s
+of the face is positive.  A tilted flank (th != 0) touches at one end of its face, where c = -|th| a,
+with its contact length, force, moment and their Jacobians all rising continuously from 0: no force
+jumps there, and its change of contact state -- with c of one sign -- is located as a clamp change
+(``clamp_changes``: no saltation).  Only an untilted flank (th = 0) keeps the flank law's step of the
+damper c_m max(w, 0) at c = 0, the surface ``jumps`` saltates.  The moment no longer switches inside a
+clamped stretch (it did while the tilting spring acted for c > 0 alone), so the flanks need no second
+state (``tilting_flanks``).
 """
 
 from __future__ import annotations
@@ -57,8 +67,7 @@ def crossings(state: np.ndarray, compression: np.ndarray,
     there) or of one sign (``clamp``: the force is continuous, only the Jacobian jumps).
 
     ``surfaces`` (m,) int, None: every column its own surface.  Columns with the same number
-    share one compression (two states of one contact: the 3-D flank's force > 0 and its
-    compression > 0, gear_contact): a sign change seen by both in one interval is one crossing --
+    share one compression (two states of one contact): a sign change seen by both in one interval is one crossing --
     one saltation, whose acceleration jump holds all that changes there -- kept once, at the
     first such column."""
     N = state.shape[0]
@@ -381,11 +390,14 @@ def gear_bearing_compressions(g, t, x, v, p) -> np.ndarray:
 
 
 def tilting_flanks(g) -> bool:
-    """Whether the GearSystem g's flanks carry the 3-D model's tilting moment (csrc/model/gm_kernel.c
-    ``x3_mesh_body``: kt th + ct th' on the tilt rows while the flank's compression c > 0, also
-    where its force is clamped at 0).  The moment then switches where c crosses 0 inside a
-    clamped stretch, which the flanks' contact state (force > 0) does not show."""
-    return bool(getattr(g, "n_out_of_plane", 0))
+    """Whether the GearSystem g's flanks carry a tilting moment that switches where the flanks'
+    contact state (force > 0) does not show it: never any more.  The 3-D line spring's moment was
+    kt th + ct th' while the centre compression c > 0 -- also where the force was clamped at 0 -- and
+    jumped where c crossed 0 inside a clamped stretch; the distributed law (csrc/model/gm_kernel.c
+    ``x3_face_law``; docs/three-d-dynamics.md "Partial face contact") carries the moment of its
+    load per length, which falls with the load continuously (force, moment and their Jacobians) to 0
+    at lift-off.  Kept for its callers (api.py), always False."""
+    return False
 
 
 def face_slices(g) -> int:
@@ -516,9 +528,8 @@ def merge_face_slices(first: int, n_slices: int, n_helices: int, helix_first: in
 
 def gear_contact(g, t, x, v, p, mesh: np.ndarray | None = None) -> np.ndarray:
     """The contact state of a GearSystem's nonsmooth elements at K states: the flanks'
-    (``GearSystem.contact_state``, or ``mesh`` when the caller has it); on the 3-D model
-    (``tilting_flanks``) each flank's compression > 0 as well (where its tilting moment acts:
-    4N columns more, the same order); and, with a bearing clearance (``bearing_clearances``),
+    (``GearSystem.contact_state``, or ``mesh`` when the caller has it); and, with a bearing
+    clearance (``bearing_clearances``),
     each bearing's damper acting (h > 0), 3 + N columns more.  With face slices (``face_slices``)
     each slice pushing (``gear_slice_contacts`` > 0: 4N H ns columns) in place of the flanks'
     compressions.  The planar rigid model without clearances: ``mesh`` itself."""
@@ -529,8 +540,6 @@ def gear_contact(g, t, x, v, p, mesh: np.ndarray | None = None) -> np.ndarray:
         # sliced: each slice pushing (its force, its share of the moment and its damper acting) in
         # place of the centre's compression, which no force switches at
         cols.append(gear_slice_contacts(g, t, x, v, p)[0] > 0.0)
-    elif tilting_flanks(g):
-        cols.append(gear_compressions(g, t, x, v, p) > 0.0)
     if bearing_clearances(g):
         cols.append(gear_bearing_compressions(g, t, x, v, p) > 0.0)
     return mesh if len(cols) == 1 else np.hstack(cols)
@@ -549,18 +558,11 @@ def gear_saltations(g, X, k, p, period_s: float, contact: np.ndarray, idx: np.nd
     ns = face_slices(g)
     if ns:
         return _sliced_saltations(g, X, k, p, period_s, contact, idx, spans, Jx, Jv, jac, ns)
-    tilt = tilting_flanks(g)
-    bearings = contact.shape[1] > (2 if tilt else 1) * m
-    surfaces = None
-    if tilt:
-        # the 3-D flanks' second state (compression > 0) is the same surface as their first
-        surfaces = np.arange(contact.shape[1])
-        surfaces[m:2 * m] = np.arange(m)
-    if tilt or bearings:
+    bearings = contact.shape[1] > m
+    if bearings:
 
         def comp(t, x, v):
-            c = gear_compressions(g, t, x, v, p)
-            return np.hstack([c] * (2 if tilt else 1) + ([gear_bearing_compressions(g, t, x, v, p)] if bearings else []))
+            return np.hstack([gear_compressions(g, t, x, v, p), gear_bearing_compressions(g, t, x, v, p)])
 
         def state(t, x, v):
             return gear_contact(g, t, x, v, p)
@@ -572,7 +574,7 @@ def gear_saltations(g, X, k, p, period_s: float, contact: np.ndarray, idx: np.nd
             return g.contact_state(t, x, v, p)
 
     return saltations(fourier_orbit(k, X, period_s), lambda t, x, v: g.forces(t, x, v, p), comp, state,
-                      jac, g.fd_relative_step * g.scale, period_s, contact, idx, spans, Jx, Jv, surfaces)
+                      jac, g.fd_relative_step * g.scale, period_s, contact, idx, spans, Jx, Jv)
 
 
 def _sliced_saltations(g, X, k, p, period_s, contact, idx, spans, Jx, Jv, jac, ns):
