@@ -365,11 +365,12 @@ typedef struct {
     int partial;
 } x3_line_t;
 
-/* The face of planet k's flank (mesh, fl) at (q, v): x3_mesh_body's tilt, in its order of operations
- * (the elastic ring's out-of-plane part th_el, NULL: none; the lead slope; the runout), a the half
- * length of the face (of a helix's half face) [m]. */
-static inline void x3_line_tilt(const gm_arrays_t *d, const double *q, const double *v, int k, int mesh, int fl,
-                                const double *th_el, double a, x3_line_t *s) {
+/* The face of planet k's flank (mesh, fl) at q: its tilt (the elastic ring's out-of-plane part th_el,
+ * NULL: none; the lead slope; the runout), a double helix's half difference and the reach, a the half
+ * length of the face (of a helix's half face) [m].  Their rates: x3_line_rates, for a flank whose
+ * face touches (an open flank, the back flank mostly, needs none). */
+static inline void x3_line_tilt(const gm_arrays_t *d, const double *q, int k, int mesh, int fl, const double *th_el,
+                                double a, x3_line_t *s) {
     const gm3_arrays_t *x3 = d->x3;
     const gm_three_d *g = x3->g;
     const int gat = x3_gear_at(x3, mesh), pat = x3_planet_at(x3, k), i = 2 * mesh + fl;
@@ -378,19 +379,23 @@ static inline void x3_line_tilt(const gm_arrays_t *d, const double *q, const dou
     if (th_el) th += th_el[i];
     if (g->n_tilt_offset > 0) th += g->tilt_offset[4 * k + i];
     if (g->n_wobble > 0) th += x3_wobble_dot(d, trow, q, k, mesh);
-    double thv = oop_dot(trow, v, gat, pat);
-    if (th_el) thv += th_el[4 + i];
     s->th = th;
-    s->thv = thv;
-    s->dq = s->dv = 0.0;
-    if (g->double_helical) {
-        const double *drow = x3_row(g->dh_row, k, mesh, fl);
-        s->dq = oop_dot(drow, q, gat, pat);
-        s->dv = oop_dot(drow, v, gat, pat);
-    }
+    s->thv = s->dv = 0.0;
+    s->dq = g->double_helical ? oop_dot(x3_row(g->dh_row, k, mesh, fl), q, gat, pat) : 0.0;
     s->reach = fabs(th) * a + fabs(s->dq);
-    s->moment = s->diff = s->spring = s->khb = 0.0;
-    s->partial = 0;
+    s->partial = 0;   /* the loads are x3_line_partial's, read only where it ran */
+}
+
+/* x3_line_tilt's rates at v (the runout enters the tilt, not its rate) */
+static inline void x3_line_rates(const gm_arrays_t *d, const double *v, int k, int mesh, int fl, const double *th_el,
+                                 x3_line_t *s) {
+    const gm3_arrays_t *x3 = d->x3;
+    const gm_three_d *g = x3->g;
+    const int gat = x3_gear_at(x3, mesh), pat = x3_planet_at(x3, k);
+    double thv = oop_dot(x3_row(g->tilt_row, k, mesh, fl), v, gat, pat);
+    if (th_el) thv += th_el[4 + 2 * mesh + fl];
+    s->thv = thv;
+    if (g->double_helical) s->dv = oop_dot(x3_row(g->dh_row, k, mesh, fl), v, gat, pat);
 }
 
 /* 1 when the flank (centre compression comp [m], rate [m/s], stiffness kk, damping cm, half length a)
@@ -651,12 +656,11 @@ static int x3_full_face(const gm_arrays_t *d, const double *q, int k, int mesh, 
     double th = oop_dot(trow, q, gat, pat);   /* x3_slice_tilt's tilt and reach, without the rates */
     if (g->n_tilt_offset) th += g->tilt_offset[4 * k + 2 * mesh + fl];
     if (g->n_wobble) th += x3_wobble_dot(d, trow, q, k, mesh);
-    double reach = fabs(th) * (x3->slices ? x3->slice_s[mesh][x3->slices - 1]
-                                          : x3->k_mean[mesh] > 0.0
-                                                ? sqrt(3.0 * g->tilt_stiffness_Nm_per_rad[mesh] / x3->k_mean[mesh])
-                                                : 0.0);
-    if (g->double_helical) reach += fabs(oop_dot(x3_row(g->dh_row, k, mesh, fl), q, gat, pat));
-    return comp - reach > 0.0;
+    double dq = g->double_helical ? fabs(oop_dot(x3_row(g->dh_row, k, mesh, fl), q, gat, pat)) : 0.0;
+    if (x3->slices) return comp - (fabs(th) * x3->slice_s[mesh][x3->slices - 1] + dq) > 0.0;
+    /* the line spring: comp - dq > |th| a, a^2 = 3 k_tilt / k_mean (no square root a step) */
+    double free = comp - dq;
+    return free > 0.0 && free * free * x3->k_mean[mesh] > 3.0 * g->tilt_stiffness_Nm_per_rad[mesh] * th * th;
 }
 
 /* Support forces of body b at its stations A and B and on its axial spring (rec3): the planar
@@ -1299,12 +1303,13 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 del_r += x3_flank_runout(d, q, k, 1, 0);
             }
         }
-        if (ln) x3_line_tilt(d, q, v, k, 0, 0, oop ? th_el : NULL, ha3[0], &T3[0]);   /* line: while its face touches */
+        if (ln) x3_line_tilt(d, q, k, 0, 0, oop ? th_el : NULL, ha3[0], &T3[0]);   /* line: while its face touches */
         if (ba_s >= 0.0) {
             double da = del_s - ba_s;
             if (sl) x3_slice_tilt(d, q, v, k, 0, 0, &S3[0]);   /* sliced: in contact while any slice is */
             if (sl || ln ? da + (sl ? S3[0].reach : T3[0].reach) > 0.0 || always : da > 0.0 || always) {
                 double kk = ks && !loaded_b && !isnan(ks[k]) ? ks[k] : gm_lookup(KT + K_SUN * m, m, ts);
+                if (ln) x3_line_rates(d, v, k, 0, 0, oop ? th_el : NULL, &T3[0]);
                 if (sl) f_sd = x3_slices(x3, 0, da, vel_s, kk, c_s, always, &S3[0], &pe, &pd, energy);
                 else if (ln && !always && !x3_line_full(dh3, da, vel_s, kk, c_s, ha3[0], &T3[0]))
                     f_sd = x3_line_partial(dh3, da, vel_s, kk, c_s, ha3[0], &T3[0], &pe, &pd, energy);
@@ -1313,12 +1318,13 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 fk4[0] = sl ? S3[0].spring : ln && T3[0].partial ? T3[0].spring : kk * da;
             }
         }
-        if (ln) x3_line_tilt(d, q, v, k, 1, 0, oop ? th_el : NULL, ha3[1], &T3[2]);
+        if (ln) x3_line_tilt(d, q, k, 1, 0, oop ? th_el : NULL, ha3[1], &T3[2]);
         if (ba_r >= 0.0) {
             double da = del_r - ba_r;
             if (sl) x3_slice_tilt(d, q, v, k, 1, 0, &S3[2]);
             if (sl || ln ? da + (sl ? S3[2].reach : T3[2].reach) > 0.0 || always : da > 0.0 || always) {
                 double kk = ks && !loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_lookup(KT + K_RING * m, m, tr);
+                if (ln) x3_line_rates(d, v, k, 1, 0, oop ? th_el : NULL, &T3[2]);
                 if (sl) f_rd = x3_slices(x3, 1, da, vel_r, kk, c_r, always, &S3[2], &pe, &pd, energy);
                 else if (ln && !always && !x3_line_full(dh3, da, vel_r, kk, c_r, ha3[1], &T3[2]))
                     f_rd = x3_line_partial(dh3, da, vel_r, kk, c_r, ha3[1], &T3[2], &pe, &pd, energy);
@@ -1330,7 +1336,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         double esbx = L[L_ESB_X], esby = L[L_ESB_Y];
         double del_sb = esbx * xs_m + esby * ys_m + rz * sa_s - re * ca_s + rot_s - te_s;
         if (x3) del_sb -= x3_flank(d, q, k, 0, 1) + (wob3 ? x3_flank_runout(d, q, k, 0, 1) : 0.0);   /* the back flank's compression is -(del_sb + b) */
-        if (ln) x3_line_tilt(d, q, v, k, 0, 1, oop ? th_el : NULL, ha3[0], &T3[1]);
+        if (ln) x3_line_tilt(d, q, k, 0, 1, oop ? th_el : NULL, ha3[0], &T3[1]);
         if (b_s >= 0.0) {
             double pen = -(del_sb + b_s);
             if (sl) x3_slice_tilt(d, q, v, k, 0, 1, &S3[1]);
@@ -1338,6 +1344,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 double vel_sb = esbx * v[6] + esby * v[7] + zv * sa_s - ev * ca_s + rotv_s;
                 if (x3) vel_sb -= x3_flank(d, v, k, 0, 1);
                 double kb = P[P_KB_S] * (ks && loaded_b && !isnan(ks[k]) ? ks[k] : gm_lookup(KT + K_SUN_BACK * m, m, tau_s - L[L_GSB]));
+                if (ln) x3_line_rates(d, v, k, 0, 1, oop ? th_el : NULL, &T3[1]);
                 if (sl) f_sb = x3_slices(x3, 0, pen, -vel_sb, kb, c_s, always, &S3[1], &pe, &pd, energy);
                 else if (ln && !always && !x3_line_full(dh3, pen, -vel_sb, kb, c_s, ha3[0], &T3[1]))
                     f_sb = x3_line_partial(dh3, pen, -vel_sb, kb, c_s, ha3[0], &T3[1], &pe, &pd, energy);
@@ -1350,7 +1357,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
         double del_rb = erbx * xr_m + erby * yr_m - rz * sa_r - re * ca_r + rot_r - te_r;
         if (x3) del_rb -= x3_flank(d, q, k, 1, 1) + (wob3 ? x3_flank_runout(d, q, k, 1, 1) : 0.0);
         if (xr) del_rb += ring_b;
-        if (ln) x3_line_tilt(d, q, v, k, 1, 1, oop ? th_el : NULL, ha3[1], &T3[3]);
+        if (ln) x3_line_tilt(d, q, k, 1, 1, oop ? th_el : NULL, ha3[1], &T3[3]);
         if (b_r >= 0.0) {
             double pen = -(del_rb + b_r);
             if (sl) x3_slice_tilt(d, q, v, k, 1, 1, &S3[3]);
@@ -1359,6 +1366,7 @@ static GM_ALWAYS_INLINE void evaluate_body(const gm_arrays_t *d, const double *q
                 if (x3) vel_rb -= x3_flank(d, v, k, 1, 1);
                 if (xr) vel_rb += ring_bv;
                 double kb = P[P_KB_R] * (ks && loaded_b && !isnan(ks[n + k]) ? ks[n + k] : gm_lookup(KT + K_RING_BACK * m, m, tau_r - L[L_GRB]));
+                if (ln) x3_line_rates(d, v, k, 1, 1, oop ? th_el : NULL, &T3[3]);
                 if (sl) f_rb = x3_slices(x3, 1, pen, -vel_rb, kb, c_r, always, &S3[3], &pe, &pd, energy);
                 else if (ln && !always && !x3_line_full(dh3, pen, -vel_rb, kb, c_r, ha3[1], &T3[3]))
                     f_rb = x3_line_partial(dh3, pen, -vel_rb, kb, c_r, ha3[1], &T3[3], &pe, &pd, energy);
