@@ -60,46 +60,40 @@ def _oop(sim, state):
     return state[1 + nq // 2:1 + nq]   # the out-of-plane q (each body's z, theta_1, theta_2)
 
 
-def test_partial_contact_start_is_a_fixed_point_the_line_spring_start_falls_into():
+def test_partial_contact_start_is_a_fixed_point_and_the_line_springs_is_its_limit():
     """The doc's partial-contact set (20 deg single helix, 300 N m, the derived supports: the bodies
-    tilt under the slices' moments; the line spring's K_Hbeta reads 4): the sliced start's
-    accelerations vanish against its elastic terms (omega_max^2 |q|), and over 10 mesh periods
-    (constant mesh stiffness, so an equilibrium of the law is one of the run) the run stays at the
-    start: a fixed point of the step, to round-off.  The line spring's start run under the slices
-    (the start before this change) leaves it by the whole difference of the two starts and rings
-    about the sliced start: its mean over the last 5 periods sits within 5 % of that difference of the
-    sliced start (measured 1.3 %; the residue is the slowest tilt mode's ringing, damped by the mesh
-    dampers, over a window of a few of its periods) -- the dynamics find the Newton start on their own."""
+    tilt under the slices' moments): the sliced start's accelerations vanish against its elastic terms
+    (omega_max^2 |q|), and over 10 mesh periods (constant mesh stiffness, so an equilibrium of the law
+    is one of the run) the run stays at the start: a fixed point of the step, to round-off.
+
+    Changed with the line spring's partial face contact (docs/three-d-dynamics.md "Partial face
+    contact"): the line spring's start used to be the linear law's, no equilibrium here, and the run
+    started from it fell into the sliced start.  The line spring's start now solves the distributed law,
+    the slices' n -> infinity limit, so the two starts differ by the slices' discretisation alone: the
+    gap falls about as 1/n^2 (midpoint sums of a kinked load) from n = 8 to n = 16."""
     opts = SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, three_d=True)
     sim = Simulator(load_gearset(_doc(8, helix_deg=20.0, stiff=False)), opts)
     line = Simulator(load_gearset(_doc(0, helix_deg=20.0, stiff=False)), opts)
+    finer = Simulator(load_gearset(_doc(16, helix_deg=20.0, stiff=False)), opts)
     assert sim.model.info[NEWTON] >= 1
     sliced, linear = sim.get_state().copy(), line.get_state().copy()
-    gap = np.max(np.abs(_oop(sim, sliced) - _oop(sim, linear)))
-    assert gap > 1e-4          # rad: the starts differ by the tilts partial contact takes up
+    gaps = [np.max(np.abs(_oop(sim, s.get_state()) - _oop(sim, linear))) for s in (sim, finer)]
+    oop = _oop(sim, linear)
+    tilt = max(np.max(np.abs(oop[1::3])), np.max(np.abs(oop[2::3])))   # the bodies' tilts [rad]
+    assert gaps[0] < 0.05 * tilt and gaps[0] / gaps[1] > 3.0, (gaps, tilt)
     # the accelerations at the start: the planar and out-of-plane blocks of the row
     row, o, c3 = sim.last_row(), sim._offsets, sim.three_d_columns
     q = np.concatenate([row[o["q"]:o["v"]], row[c3["q"]:c3["v"]]])
     a = np.concatenate([row[o["a"]:o["forces"]], row[c3["a"]:c3["outputs"]]])
     scale = sim.highest_natural_frequency_rad_s ** 2 * np.max(np.abs(q))
     assert np.max(np.abs(a)) < 1e-9 * scale
-    sim.set_state(linear)
-    row = sim.last_row()
-    a_line = np.concatenate([row[o["a"]:o["forces"]], row[c3["a"]:c3["outputs"]]])
-    assert np.max(np.abs(a_line)) > 1e-4 * scale            # the line spring's start is no equilibrium here
     period = sim.mesh_period_s
-    for start, stays in ((sliced, True), (linear, False)):
-        sim.set_state(start)
-        path = []
-        for _ in range(40):
-            sim.advance(period / 4)
-            path.append(_oop(sim, sim.get_state()).copy())
-        path = np.array(path)
-        if stays:
-            assert np.max(np.abs(path - _oop(sim, sliced))) < 1e-6 * gap
-        else:
-            assert np.max(np.abs(path - _oop(sim, linear))) > 0.5 * gap
-            assert np.max(np.abs(path[20:].mean(axis=0) - _oop(sim, sliced))) < 0.05 * gap
+    sim.set_state(sliced)
+    path = []
+    for _ in range(40):
+        sim.advance(period / 4)
+        path.append(_oop(sim, sim.get_state()).copy())
+    assert np.max(np.abs(np.array(path) - _oop(sim, sliced))) < 1e-6 * gaps[0]
 
 
 def test_first_call_settles_the_sliced_start_under_axial_gravity():

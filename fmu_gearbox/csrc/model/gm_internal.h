@@ -300,6 +300,9 @@ typedef struct {
  * the loaded flanks' forces at switching instants (mesh_of < 0: skipped). */
 void gm_summary_clear(double *s, int n, double from_s);
 void gm_summary_clear3(double *s, int n);   /* the 3-D block after GM_SUMMARY_WIDTH(n) */
+/* the line springs' flank energy and spring force per unit stiffness (gm_kernel.c; gm_summary.c) */
+void gm3_line_flank_energy(const gm_arrays_t *d, const double *q, const double *v, int k, const double *comp,
+                           double *eps, double *fkk);
 void gm_summary_clear_ring(double *s, int n, int w);   /* the elastic ring's block (w: gmr_rec_width) after GM_SUMMARY_WIDTH(n) (s: + gmr_summary_at) */
 void gm_summary_clear_bolts(double *s, int nb);   /* the per-bolt seats' block (s: at gmh_bolt_summary_at) */
 void gm_summary_clear_bolts_oop(double *s, int nb);   /* the out-of-plane bolts' block (s: at gmo_bolt_summary_at) */

@@ -440,6 +440,44 @@ static double x3_line_partial(int dh, double comp, double rate, double kk, doubl
     return F;
 }
 
+/* The line springs' flank energies per unit stiffness (the run summary's parametric work and the
+ * profile error's step form, gm_summary.c): planet k's flanks (sun A, sun B, ring A, ring B) at their
+ * centre compressions comp [m] and the faces' tilts at q (x3_line_tilt, the elastic ring's out-of-plane
+ * part too).  The flank's potential is linear in its stiffness, E = k eps(c, th, dq), in full contact and
+ * in partial (x3_face_law: the flank law, the tilting spring and a double helix's difference spring in
+ * full contact, the distributed law's energy in partial), and its spring force F_k = k f(c, th, dq): both
+ * geometric (the damper's clamping does not enter them).  eps [m^2] and fkk = F_k / k [m] out, 0 for an
+ * open flank.  d: a 3-D model with line springs (no face slices). */
+void gm3_line_flank_energy(const gm_arrays_t *d, const double *q, const double *v, int k, const double *comp,
+                           double *eps, double *fkk) {
+    const gm3_arrays_t *x3 = d->x3;
+    const gmr_arrays_t *xr = d->xr;
+    const int dh = x3->g->double_helical, nh = dh ? 2 : 1;
+    double th_el[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    const int oop = xr && gmo_on(xr);
+    if (oop) {   /* evaluate_body's: the ring's twist and slope tilt the ring flanks' faces */
+        double orow[4 * GMR_MAX_MODES];
+        gmo_sums os;
+        const double *L = d->PL + (size_t)k * GM_NL;
+        gmo_at(xr, L[L_PSI] - (q[5] - q[2]), -(v[5] - v[2]), q + xr->nqp + xr->nip, v + xr->nqp + xr->nip, orow, &os);
+        th_el[2] = os.t[0];
+        th_el[3] = os.t[1];
+    }
+    for (int i = 0; i < 4; i++) {
+        const int mesh = i / 2, fl = i % 2;
+        const double a = sqrt(3.0 * x3->g->tilt_stiffness_Nm_per_rad[mesh] / x3->k_mean[mesh]);
+        x3_line_t s;
+        x3_line_tilt(d, q, k, mesh, fl, oop ? th_el : NULL, a, &s);
+        eps[i] = fkk[i] = 0.0;
+        for (int h = 0; h < nh; h++) {
+            x3_face_t o;
+            x3_face_law(comp[i] + (h == 0 ? 1.0 : -1.0) * s.dq, s.th, 0.0, 0.0, a, 1.0 / nh, 0.0, &o);
+            eps[i] += o.E;
+            fkk[i] += o.Fk;
+        }
+    }
+}
+
 /* The meshes' out-of-plane loads of planet k: F (sun A, sun B, ring A, ring B) the flanks' forces
  * [N], kk their contact stiffness (0: open), comp their compressions [m], S their faces (x3_line_tilt;
  * in partial contact their loads, x3_line_partial), tkm and tcm per mesh the tilting stiffness per

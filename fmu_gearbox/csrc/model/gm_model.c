@@ -661,8 +661,9 @@ static int nonlinear_start(const gm_arrays_t *lin, const gm_arrays_t *d, int wit
     *iterations = 0;
     gm_arrays_t sl = *lin;
     gm3_arrays_t sl3;
-    if (lin->x3 && lin->x3->slices)
-        sl.P[P_ALWAYS] = 0.0;   /* the flanks' own law: each slice acts only while it is compressed */
+    if (lin->x3)   /* the flanks' own law: each slice, or each point of the line spring's face, acts only
+                    * while it is compressed (the line spring: k/(2a) <c + th s>_+ in partial face contact) */
+        sl.P[P_ALWAYS] = 0.0;
     if (with_rollers && d->P[P_NROLL] > 0.0) {   /* the rollers' law, behind the bearing's clearance */
         sl.P[P_NROLL] = d->P[P_NROLL];
         sl.P[P_GAP_P] = d->P[P_GAP_P];
@@ -813,21 +814,31 @@ static int static_equilibrium(gm_model *m, const gm_options *o, const gm_gearset
     /* face slices and rolling-element planet bearings: the start with their own laws, from the linear
      * law's (docs/three-d-dynamics.md "Static start", "Sliced rolling-element planet bearings"); the
      * step below stays the linear law's (its jac) */
-    const int slices = d->x3 && d->x3->slices, rollers = d->P[P_NROLL] > 0.0;
-    if (slices || rollers) {
+    const int slices = d->x3 && d->x3->slices, line = d->x3 && !slices, rollers = d->P[P_NROLL] > 0.0;
+    if (slices || line || rollers) {
         /* the rollers may leave no equilibrium of their own (too few rollers to hold the planet in every
          * direction: a single roller per row, say): the start then stays the linear bearing's, as before,
-         * noted in the info text; the slices alone are solved, refused as before when they do not settle */
+         * noted in the info text; the slices alone are solved, refused as before when they do not settle.
+         * The line spring's partial face contact (3-D without slices) is solved the same way; where its
+         * Newton does not settle (an unloaded misaligned set, whose flanks open and close on the load's
+         * round-off) the start stays the linear law's, noted (static_start.line_face_unsettled): the line
+         * spring is the lumped law, the run settles the rest dynamically, as before the partial law */
         for (int i = 0; i < nq; i++) x[i] = q[i];
         int iterations, got = nonlinear_start(&lin, d, 1, q, v, tref, m->U0, scale, jac, &iterations);
         if (got < 0) { gm_put(err, errlen, "static equilibrium: out of memory"); goto done; }
         if (got && rollers) {
             info_add(m, "static_start.rollers_unsettled %d", iterations);
             for (int i = 0; i < nq; i++) q[i] = x[i];
-            got = slices ? nonlinear_start(&lin, d, 0, q, v, tref, m->U0, scale, jac, &iterations) : 0;
+            got = slices || line ? nonlinear_start(&lin, d, 0, q, v, tref, m->U0, scale, jac, &iterations) : 0;
             if (got < 0) { gm_put(err, errlen, "static equilibrium: out of memory"); goto done; }
         } else if (iterations && rollers) {
             info_add(m, "static_start.rollers_newton_steps %d", iterations);
+        }
+        if (got && line) {
+            info_add(m, "static_start.line_face_unsettled %d", iterations);
+            for (int i = 0; i < nq; i++) q[i] = x[i];
+            got = 0;
+            iterations = 0;
         }
         if (got) {
             SOFT_FIRST();
@@ -839,6 +850,7 @@ static int static_equilibrium(gm_model *m, const gm_options *o, const gm_gearset
             goto done;
         }
         if (iterations && slices) info_add(m, "static_start.face_slices_newton_steps %d", iterations);
+        if (iterations && line && !rollers) info_add(m, "static_start.line_face_newton_steps %d", iterations);
     }
     /* The chord iterations are exact for a linear model; they fail to settle only when the load
      * turns the mesh clocks through a good part of a cycle (the stiffness then depends on the
@@ -1002,16 +1014,18 @@ static int settle_start(gm_model *m, const double *U_call) {
     }
     for (int i = 0; i < nq; i++)
         if (!isfinite(q[i])) goto done;
-    /* face slices and rollers: their own laws again, from the linear law's solution (static_equilibrium's) */
-    if ((d->x3 && d->x3->slices) || d->P[P_NROLL] > 0.0) {
-        int iterations;
+    /* face slices, the line spring's face and rollers: their own laws again, from the linear law's
+     * solution (static_equilibrium's, its fallbacks too: the line spring's unsettled start stays linear) */
+    if (d->x3 || d->P[P_NROLL] > 0.0) {
+        int iterations, slices = d->x3 && d->x3->slices;
         memcpy(rp, q, sizeof(double) * nq);
         if (nonlinear_start(&lin, d, 1, q, v, m->tref, U, scale, jac, &iterations)) {
             /* no equilibrium on the rollers (static_equilibrium's fallback): the linear bearing's, slices solved */
-            if (!(d->P[P_NROLL] > 0.0)) goto done;
             memcpy(q, rp, sizeof(double) * nq);
-            if (d->x3 && d->x3->slices && nonlinear_start(&lin, d, 0, q, v, m->tref, U, scale, jac, &iterations))
-                goto done;
+            if (!(d->P[P_NROLL] > 0.0 && d->x3 && !nonlinear_start(&lin, d, 0, q, v, m->tref, U, scale, jac, &iterations))) {
+                memcpy(q, rp, sizeof(double) * nq);   /* the linear law's (line spring, rollers) */
+                if (slices) goto done;   /* the slices refuse, as static_equilibrium does */
+            }
         }
     }
     memcpy(m->q, q, sizeof(double) * nq);

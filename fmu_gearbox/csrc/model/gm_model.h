@@ -437,7 +437,9 @@ GM_API const double *gm_summary(const gm_model *m);        /* NULL before gm_sum
  *   ring other) [N]; GS_TE_MIN, GS_TE_MAX (2: sun, ring loaded-flank compression) [m];
  *   GS_BEARING_PLANET_SQ [N^2]; GS_LSC_DEV (2: sun, ring) largest |share - 1| over the complete
  *   cycles; GS_SHARE_SUM (2) the shares summed; GS_PREV_K, GS_PREV_C2 (4: sun A, sun B, ring A,
- *   ring B) the last sample's stiffness [N/m] and squared compression [m^2].
+ *   ring B) the last sample's stiffness [N/m] and squared compression [m^2] (with a profile error:
+ *   the clocks and their rates, and max(c, 0) or, 3-D line springs, F_k / k [m]); GS_PREV_E (4) the 3-D
+ *   line springs' last E / k [m^2] (gm3_line_flank_energy: the parametric work in partial face contact).
  *   After GM_SUMMARY_WIDTH(N), in this order, each only when the model has it (gm_internal.h): the 3-D
  *   outputs' minima, maxima, sums; the elastic ring's deflections' minima, maxima, sums; the per-bolt
  *   seats' largest housing ends and forces; the out-of-plane bolts' largest |axial deflection|, |twist|,
@@ -448,7 +450,8 @@ enum { GS_FROM, GS_SAMPLES, GS_T_FIRST, GS_T_LAST, GS_CYCLE_FIRST, GS_CYCLES_SUN
        GS_BEARING_SQ, GS_SEPARATION = GS_BEARING_SQ + 3, GS_BACK_ONLY, GS_WEDGING,
        GS_PREV_T, GS_PREV_PEXT, GS_PREV_PDISS, GS_PREV_PMEMBER, GS_N_SCALARS = GS_PREV_PMEMBER + 3 };
 enum { GS_F_MIN = 0, GS_F_MAX = 4, GS_F_SUM = 8, GS_TE_MIN = 12, GS_TE_MAX = 14, GS_BEARING_PLANET_SQ = 16,
-       GS_LSC_DEV = 17, GS_SHARE_SUM = 19, GS_PREV_K = 21, GS_PREV_C2 = 25, GS_N_BLOCKS = 29 };
+       GS_LSC_DEV = 17, GS_SHARE_SUM = 19, GS_PREV_K = 21, GS_PREV_C2 = 25, GS_PREV_E = 29,
+       GS_N_BLOCKS = 33 };
 #define GS_BLOCK(n, b) (GS_N_SCALARS + (b) * (n))
 #define GM_SUMMARY_WIDTH(n) (GS_N_SCALARS + GS_N_BLOCKS * (n))
 

@@ -130,7 +130,13 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
      * the table's samples every sample sits at the same place in a segment) where the difference of e
      * does not.  Such a model keeps the mesh clock tau and its rate in the GS_PREV_K slots of flank A and
      * B (the previous stiffness is looked up again from tau: the same number) and max(c, 0) in
-     * GS_PREV_C2; face slices keep the trapezoid (their spring force is not k c). */
+     * GS_PREV_C2; face slices keep the trapezoid (their spring force is not k c).
+     * 3-D line springs (docs/three-d-dynamics.md "Partial face contact"): the flank's potential is
+     * k eps(c, th, dq) in full and in partial face contact (gm3_line_flank_energy), so its parametric work
+     * is 1/2 (k1 - k0)(eps1 + eps0) (in full contact eps = c^2/2 + the tilting spring's (a^2/6) th^2 and a
+     * double helix's dq^2/2, which the flank law's 1/2 dk c^2 left out) and its spring force in the
+     * error's step form k fkk (fkk = c in full contact): eps in GS_PREV_E, fkk in GS_PREV_C2's place of
+     * max(c, 0). */
     double tau[2] = {P[P_ZS] * (q[8] - q[2]) * INV_TWO_PI, -P[P_ZR] * (q[5] - q[2]) * INV_TWO_PI};
     const int off_a[2] = {P_BA_S, P_BA_R}, off_b[2] = {P_B_S, P_B_R}, scale_b[2] = {P_KB_S, P_KB_R};
     const int table_a[2] = {K_SUN, K_RING}, table_b[2] = {K_SUN_BACK, K_RING_BACK}, table_e[2] = {E_SUN, E_RING};
@@ -138,6 +144,18 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
     const int has_te = P[P_HAS_TE] > 0.0, te_line = has_te && !(d->x3 && d->x3->slices);
     double tauv[2] = {P[P_ZS] * (v[8] - v[2]) * INV_TWO_PI, -P[P_ZR] * (v[5] - v[2]) * INV_TWO_PI};
     double w_param = 0.0, w_te = 0.0, dt = first ? 0.0 : t - s[GS_PREV_T];
+    const int line3 = d->x3 && !d->x3->slices;
+    double eps3[4 * GM3_MAX_PLANETS], fkk3[4 * GM3_MAX_PLANETS];
+    if (line3)
+        for (int k = 0; k < n; k++) {
+            double comp[4];
+            for (int i = 0; i < 4; i++) {
+                const int mesh = i / 2;
+                comp[i] = i % 2 == 0 ? rec[(4 + 2 * mesh) * n + k] - P[mesh == 0 ? P_BA_S : P_BA_R]
+                                     : -(rec[(5 + 2 * mesh) * n + k] + P[mesh == 0 ? P_B_S : P_B_R]);
+            }
+            gm3_line_flank_energy(d, q, v, k, comp, eps3 + 4 * k, fkk3 + 4 * k);
+        }
     for (int mesh = 0; mesh < 2; mesh++) {
         int has_a = P[off_a[mesh]] >= 0.0, has_b = P[off_b[mesh]] >= 0.0;
         const double *ET = d->ET + (size_t)table_e[mesh] * d->m;
@@ -171,12 +189,15 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
                 if (fl == 1) kk *= P[scale_b[mesh]];
                 int slot = 2 * mesh + fl;
                 double *pk = s + GS_BLOCK(n, GS_PREV_K + slot) + k, *pc = s + GS_BLOCK(n, GS_PREV_C2 + slot) + k;
+                double *pe3 = s + GS_BLOCK(n, GS_PREV_E + slot) + k;
+                const double e3 = line3 ? eps3[4 * k + slot] : 0.0;
                 if (has_te) {
-                    double cpos = c > 0.0 ? c : 0.0;
+                    double cpos = line3 ? fkk3[4 * k + slot] : c > 0.0 ? c : 0.0;
                     if (!first) {
                         double k0 = gm_table(KT, d->m, *pt - L[fl == 0 ? col_a[mesh] : col_b[mesh]], ck);
                         if (fl == 1) k0 *= P[scale_b[mesh]];
-                        w_param += 0.5 * (kk - k0) * 0.5 * (c2 + *pc * *pc);
+                        if (line3) w_param += 0.5 * (kk - k0) * (e3 + *pe3);
+                        else w_param += 0.5 * (kk - k0) * 0.5 * (c2 + *pc * *pc);
                         if (te_line) {
                             double sign = fl == 0 ? -1.0 : 1.0, f0 = k0 * *pc, f1 = kk * cpos;
                             w_te += sign * (0.5 * (f0 + f1) * (e1 - e0) - 0.5 * (f0 * p0 + f1 * p1) * dt);
@@ -184,10 +205,15 @@ void gm_summary_sample(double *s, const gm_arrays_t *d, double t, const double *
                     }
                     *pc = cpos;
                 } else {
-                    if (!first) w_param += 0.5 * (kk - *pk) * 0.5 * (c2 + *pc);
+                    if (line3) {
+                        if (!first) w_param += 0.5 * (kk - *pk) * (e3 + *pe3);
+                    } else if (!first) {
+                        w_param += 0.5 * (kk - *pk) * 0.5 * (c2 + *pc);
+                    }
                     *pk = kk;
                     *pc = c2;
                 }
+                *pe3 = e3;
             }
             if (has_te) {
                 *pt = tau[mesh];

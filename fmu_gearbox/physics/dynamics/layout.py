@@ -175,7 +175,8 @@ SUMMARY_BLOCKS = (tuple(f"f_min_{g}" for g in SUMMARY_FLANKS) + tuple(f"f_max_{g
                   + ("te_min_sun_planet", "te_min_ring_planet", "te_max_sun_planet", "te_max_ring_planet",
                      "bearing_sq_planet", "lsc_dev_sun_planet", "lsc_dev_ring_planet",
                      "share_sum_sun_planet", "share_sum_ring_planet")
-                  + tuple(f"prev_k_{i}" for i in range(4)) + tuple(f"prev_c2_{i}" for i in range(4)))
+                  + tuple(f"prev_k_{i}" for i in range(4)) + tuple(f"prev_c2_{i}" for i in range(4))
+                  + tuple(f"prev_e_{i}" for i in range(4)))
 
 
 def summary_width(n_planets: int) -> int:
