@@ -70,23 +70,32 @@ def _simulate(capsys, *args):
 
 
 def test_an_unloaded_misaligned_run_gets_a_sane_balance_and_no_warning(capsys):
+    """Misaligned bores on an unloaded stage at 20 rpm: the shafts do next to no work (under the line
+    spring's partial face contact, whose start is the distributed law's equilibrium, the members' works
+    are -2e-13 J and less, so the input work, their positive part, is 0: no balance, said so; under the
+    old law's linear start 2e-13 J in, judged against the largest flow).  Either way the energy closes
+    against the joules that move (measured 1.8e-5 of the dissipated work) and nothing is warned about."""
     doc, err = _simulate(capsys, "--speed-rpm", "20", "--duration", "0.05", *BORES)
     power = doc["power"]
-    assert 0.0 < power["input_work_J"] < 1e-9 * power["dissipated_J"]    # the vanishing denominator
-    assert power["power_balance_basis"] != "input work" and "little shaft work" in power["note"]
-    # the energy closes against the joules that move (measured 9e-5 of the dissipated work)
-    assert abs(doc["power_balance_error"]) < 1e-3
-    assert doc["power_balance_error"] == power["power_balance_error"]
+    assert 0.0 <= power["input_work_J"] < 1e-9 * power["dissipated_J"]    # the vanishing denominator
+    if power["input_work_J"] > 0.0:
+        assert power["power_balance_basis"] != "input work" and "little shaft work" in power["note"]
+        assert abs(doc["power_balance_error"]) < 1e-3
+        assert doc["power_balance_error"] == power["power_balance_error"]
+    else:
+        assert power["power_balance_basis"] is None and "no shaft work" in power["unavailable"]
+    assert abs(power["power_balance_residual_J"]) < 1e-3 * power["dissipated_J"]
     assert "warning" not in err
 
 
-def test_an_unresolved_unloaded_run_is_warned_about_with_the_option_that_sets_its_step(capsys):
-    """The carrier's tilted bore rattles an unloaded stage at 1000 rpm: the contact-gated tilting mesh
-    spring's energy jumps by hundreds of J at each touch (docs/guard-rails.md; 558 J in, the balance
-    misses by 3.7 kJ), the step is set by --max-omega-h (1448 steps per mesh against the 64 asked), so the warning
-    names that option, and the basis."""
+def test_the_unloaded_run_the_contact_gated_tilting_spring_left_unresolved_now_closes(capsys):
+    """The carrier's tilted bore rattles an unloaded stage at 1000 rpm.  Under the old law the
+    contact-gated tilting mesh spring's energy jumped by hundreds of J at each touch (558 J in, the
+    balance missed by 3.7 kJ, and the warning named --max-omega-h); the line spring's partial face
+    contact (docs/three-d-dynamics.md) is continuous in its energy, so the same run closes (measured
+    6.2e-5 of its basis) and is not warned about (docs/guard-rails.md)."""
     doc, err = _simulate(capsys, "--speed-rpm", "1000", "--duration", "0.01",
                          "--set", "three_d.carrier.bore_tilt_y_urad=-400")
-    basis = doc["power"]["power_balance_basis"]
-    assert abs(doc["power_balance_error"]) > 0.05
-    assert f"% of the {basis}" in err and "--max-omega-h (now 1;" in err and "--steps-per-mesh" not in err
+    assert doc["power"]["power_balance_basis"] is not None
+    assert abs(doc["power_balance_error"]) < 1e-3
+    assert "power balance" not in err.lower()

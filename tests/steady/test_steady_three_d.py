@@ -96,16 +96,25 @@ def test_helical_set_against_a_long_3d_time_integration(rpm):
 
 def test_floquet_multiplier_against_the_decay_of_a_time_domain_perturbation():
     """At 2000 rpm (stable): the Simulator started on the balance's orbit and on the orbit with a
-    small random displacement; their difference after each period shrinks by the largest
-    multiplier's modulus a period (the slowest mode; fitted over periods 20-80) -- within 0.5 %.
-    That multiplier belongs to an out-of-plane mode: the planar model's largest is far below."""
+    small random displacement; their difference after each period shrinks at the leading multipliers'
+    rate (fitted over periods 20-80), within 0.3 % of the band their moduli span.  That band belongs to
+    out-of-plane modes: the planar model's largest is far below.
+
+    Changed with the line spring's partial face contact (docs/three-d-dynamics.md): the set is in
+    partial face contact and its four leading pairs of multipliers lie within 0.6 % of each other
+    (0.9524, 0.9476, 0.9464, 0.9463), so 60 periods do not separate the slowest mode ((0.9476 /
+    0.9524)^60 = 0.74): the measured rate (0.9472) is a blend of the band, not the top modulus alone
+    (under the old law it was, within 0.5 %)."""
     d = three_d_doc(3, HELIX_DEG)
     s = _steady(d, 2000.0, three_d=True)
     assert s.stable and s.periods == 1
     rate, gap = perturbation_growth(s, eps=1e-3, periods=80, steps_per_mesh=256, fit=(20, None), seed=1)
     assert len(gap) == 80
-    assert rate == pytest.approx(s.stability.max_modulus, rel=5e-3)
-    assert _steady(d, 2000.0).stability.max_modulus < s.stability.max_modulus - 0.02
+    moduli = np.sort(np.abs(s.stability.multipliers))[::-1]
+    assert moduli[0] == pytest.approx(s.stability.max_modulus, rel=1e-12)
+    band = moduli[moduli > moduli[0] * (1.0 - 0.01)]                 # the leading moduli, within 1 %
+    assert band[-1] * (1.0 - 3e-3) < rate < band[0] * (1.0 + 3e-3), (rate, band)
+    assert _steady(d, 2000.0).stability.max_modulus < band[-1] - 0.02
 
 
 def _soft_housing():
