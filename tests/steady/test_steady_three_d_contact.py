@@ -5,7 +5,8 @@ Set-up: tests/steady/test_steady_three_d.py's 3-planet set (planets meshing in p
 with a 45 % first harmonic of mesh stiffness, 14000 rpm (3230 Hz): the sun flanks lose contact
 for 15 % of the period -- through the clamp (force k c + c_m w reaching 0 with c > 0), then,
 inside the clamped stretch, the compression c crosses 0, where the 3-D tilting moment switches
-off (it acts while c > 0) -- and all three planets' flanks cross together.
+off (it acts while c > 0) -- and all three planets' flanks cross together.  (That switch was the
+old line spring's; under its partial face contact the 3-D law has none: the last test.)
 
 Truths: the compiled planar stepper's and a fine RK4 integration's finite-difference transition
 over one sample interval (central differences, steps far below the crossing's shift by the
@@ -124,44 +125,20 @@ def _rk4_transition(g, p, x0, v0, t0, dur, D, rel=1e-4, steps=4000):
     return (Y[0::2] - Y[1::2]).T / (2.0 * rel * D[None, :])
 
 
-def test_the_tilting_moment_switch_inside_a_clamped_stretch():
-    """3-D model (H = 12): the flanks' compression-sign columns (saltation.gear_contact) show
-    where c crosses 0 inside the stretch whose force is clamped at 0 -- a change the force > 0
-    columns do not show -- and the model's own acceleration jumps there (the tilting moment).
-    One crossing per planet, located together; across the interval holding them, the sampled
-    propagator with their saltations against a fine RK4 integration of the model: measured
-    4.2 % off, without the saltations 61 %."""
-    s = _solve(12, three_d=True)
+def test_no_tilting_moment_switch_under_the_distributed_face_law():
+    """3-D model (H = 12).  Under the old line spring the tilting moment acted while the centre
+    compression c > 0, so it switched off where c crossed 0 inside a clamped stretch, and the flanks
+    carried compression-sign columns with their saltations (this test measured them: the propagator
+    4.2 % off with them, 61 % without).  Changed with the line spring's partial face contact
+    (docs/three-d-dynamics.md "Partial face contact"): the law k/(2a) <c + th s>_+ is continuous with
+    its Jacobian as c crosses 0 (and +-|th| a), so there is no switch to locate: saltation.tilting_flanks
+    is False, the flanks carry only the force columns, and at this set-up the sun flanks no longer lose
+    contact (the distributed law holds the tilted face on at its leading end)."""
+    s = steady_state(three_d_doc(3, 15.0), RPM, TORQUE_NM, fixed_member="ring", overrides=WAVE,
+                     options=SteadyOptions(harmonics=12), three_d=True)
+    assert s.converged
     g, p, T, N, orbit, t, x, v, D = _setup(s)
-    assert S.tilting_flanks(g)
-    dt = T / N
-    m = 4 * g.n_planets
+    assert not S.tilting_flanks(g)
     state = S.gear_contact(g, t, x, v, p)
-    assert state.shape[1] == 2 * m
-    C = S.gear_compressions(g, t, x, v, p)
-    sur = np.r_[np.arange(m), np.arange(m)]
-    surface, _ = S.crossings(state, np.hstack([C, C]), sur)
-    nxt = np.roll(np.arange(N), -1)
-    force_changes = state[:, :m] != state[nxt, :m]
-    inside = [(k, j) for k, j in surface if j >= m and not force_changes[k, j - m]]
-    assert len(inside) == g.n_planets                      # the three sun flanks, in one interval
-    k = inside[0][0]
-    rec = g.recorded(t[[k, (k + 1) % N]], x[[k, (k + 1) % N]], v[[k, (k + 1) % N]], p)
-    assert np.all(g.loaded_forces(rec)[:, :g.n_planets] == 0.0)            # clamped on both sides
-    # without the compression columns the same orbit shows no change in this interval
-    assert not np.any(force_changes[k])
-    comp = lambda tt, xx, vv: np.hstack([S.gear_compressions(g, tt, xx, vv, p)] * 2)   # noqa: E731
-    acc = lambda tt, xx, vv: g.forces(tt, xx, vv, p)                                   # noqa: E731
-    found = S.jumps(orbit, acc, comp, g.fd_relative_step * g.scale, t, T, inside, np.hstack([C, C]))
-    assert len(found) == g.n_planets
-    # the model's acceleration jumps across the crossing, beyond its smooth change
-    th = found[0].theta
-    tt = t[k] + (th + np.array([-2e-3, -1e-3, 1e-3, 2e-3])) * dt
-    xx, vv = orbit(tt)
-    a = g.forces(tt, xx, vv, p)
-    assert np.abs(a[2] - a[1]).max() > 100.0 * np.abs(a[1] - a[0]).max()
-    Phi = _rk4_transition(g, p, x[k], v[k], t[k], dt, D)
-    with_s, without = _propagator(g, p, orbit, t, k, dt, found)
-    err_with, err_without = _rel(with_s, Phi, D), _rel(without, Phi, D)
-    assert err_with < 0.1, (err_with, err_without)
-    assert err_without > 5.0 * err_with, (err_with, err_without)
+    assert state.shape[1] == 4 * g.n_planets                 # no compression-sign columns
+    assert s.loss_fraction.max() == 0.0
