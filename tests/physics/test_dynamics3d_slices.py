@@ -157,11 +157,14 @@ def _energy_closure(slices, max_omega_h):
 
 
 def test_the_sliced_energy_balance_closes_through_contact_loss():
-    """Where the line spring's balance misses by most of the dissipated work, the slices' closes to
-    the integrator's order: the closure falls about as h^2 (kinks at each slice's lift-off), and is
-    below 2e-4 of the dissipated work at the coarser step (8e-5 measured; the line spring: 0.83)."""
-    miss, w_line, _ = _energy_closure(0, 0.5)
-    assert miss > 0.5 * w_line
+    """The slices' balance closes to the integrator's order: the closure falls about as h^2 (kinks at
+    each slice's lift-off), and is below 2e-4 of the dissipated work at the coarser step (8e-5
+    measured).  Changed with the line spring's partial face contact (docs/three-d-dynamics.md): the
+    line spring was the control that missed (0.83 of the dissipated work: its contact-gated tilting
+    spring dropped its energy as flanks opened); its distributed law, the slices' n -> infinity limit,
+    now closes as well (8.4e-5 measured), below the same bound."""
+    line, w_line, _ = _energy_closure(0, 0.5)
+    assert w_line > 1e-3 and line < 2e-4 * w_line
     coarse, w_diss, flanks = _energy_closure(8, 0.5)
     fine, _, _ = _energy_closure(8, 0.25)
     assert w_diss > 1e-3                                 # J: the disturbance is worked off (a real test)
@@ -203,7 +206,10 @@ def test_a_double_helix_with_one_half_lifted_carries_the_load_on_the_other():
     compression at the start): one helix's compression rises to 4 c, the other's falls to -2 c.  The
     slices lift the second off: the flank carries (k/2) 4 c = 2 k c on the first helix alone, with
     that single helix's thrust F tan(beta_b) on the planet (and per helix a uniform load: K_Hbeta 1).
-    The line-spring law (face_slices = 0) keeps the flank at k c and lets the lifted half pull."""
+    Changed with the line spring's partial face contact (docs/three-d-dynamics.md): the line spring
+    (face_slices = 0) used to keep the flank at k c, the lifted half pulling; each half is now a
+    distributed law over its own half face, so it lifts the second half off as the slices do and
+    carries the same 2 k c (a uniform load per helix: the slices are then exact)."""
     got = {}
     for n in (0, 8):
         sim = _sim(_doc(n, helix_deg=20.0, double=True))
@@ -219,7 +225,9 @@ def test_a_double_helix_with_one_half_lifted_carries_the_load_on_the_other():
     np.testing.assert_allclose(np.abs(out["axial_force_sun_planet_N"]), 2.0 * K_MESH * c * tan_b, rtol=1e-6)
     np.testing.assert_allclose(out["face_load_factor_sun_planet"], 1.0, rtol=1e-6)
     np.testing.assert_allclose(out["f_ring"], got[0][0]["f_ring"], rtol=1e-9)   # the ring meshes see no sun shift
-    np.testing.assert_allclose(got[0][0]["f_sun"], K_MESH * c, rtol=1e-6)
+    line = got[0][0]
+    np.testing.assert_allclose(line["f_sun"], 2.0 * K_MESH * c, rtol=1e-6)
+    np.testing.assert_allclose(np.abs(line["axial_force_sun_planet_N"]), 2.0 * K_MESH * c * tan_b, rtol=1e-6)
 
 
 # -- input ----------------------------------------------------------------------------------------
