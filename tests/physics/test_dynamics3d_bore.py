@@ -177,7 +177,9 @@ def test_sun_bore_tilt_loads_the_face_as_the_equivalent_lead_error():
     face direction (t_k at psi_k - alpha_s + 90 deg), and the ring meshes none.  Its K_Hbeta is ISO
     6336-1's linear case with F_beta_y = b |w_k . gamma| -- both branches, two tilts -- and equals,
     with the tilting moment, the run with no bore tilt and the lead slope error f = b w_k . gamma of
-    the same planet's mesh (a constant face slope the kernel adds on another path)."""
+    the same planet's mesh (a constant face slope the kernel adds on another path).  Changed with the
+    line spring's partial face contact (docs/three-d-dynamics.md): the meshes in partial contact are
+    softer, so the planets' loads part (5e-4) and each factor is ISO's at its mesh's own load."""
     torque, b = 300.0, 20e-3
     psi = np.radians([0.0, 120.0, 240.0])
     for gx, gy in ((40e-6, 15e-6), (-400e-6, 250e-6)):
@@ -190,13 +192,30 @@ def test_sun_bore_tilt_loads_the_face_as_the_equivalent_lead_error():
         line = psi - gs.alpha_s_rad
         t1, t2 = _to_carrier(gx, gy, sim.get_state()[1 + 2])       # the carrier's (elastic) angle at the start
         slope = -t1 * np.cos(line) - t2 * np.sin(line)               # w_k . gamma
-        np.testing.assert_allclose(out["face_load_factor_sun_planet"], _iso_k_h_beta(slope, b, k, f_mesh), rtol=1e-6)
+        # each mesh's own load (the partial-contact mesh is the softer, dF/dc = k (1 + c/u) / 2, so the
+        # loads part from the mean by 5e-4 under the line spring's partial face contact; ISO's F_m is the mesh's)
+        assert np.allclose(out["f_sun"], f_mesh, rtol=2e-3)
+        np.testing.assert_allclose(out["face_load_factor_sun_planet"], _iso_k_h_beta(slope, b, k, out["f_sun"]),
+                                   rtol=1e-6)
         np.testing.assert_allclose(out["face_load_factor_ring_planet"], 1.0, atol=1e-6)
         # the same planet's mesh with the equivalent lead error instead (the lead error is every planet's)
         lead = Simulator(load_gearset(_stiff_doc(sun_planet={"lead_slope_error_um": 1e6 * b * slope[0]})),
                          SimulationOptions(speed_rpm=1.0, output_torque_Nm=torque, three_d=True)).outputs()
-        for key in ("face_load_factor_sun_planet", "tilting_moment_sun_planet_Nm"):
-            assert out[key][0] == pytest.approx(lead[key][0], rel=1e-6)
+        # the equivalence holds at the mesh's own load: under the line spring's partial face contact the
+        # loads share by the meshes' (slope-dependent) stiffness, so the lead error on every planet
+        # leaves planet 1 another load than the bore tilt does (4.7e-4 apart); both are ISO's factor and
+        # the triangle's moment at their loads (F (b/2 - L/3), L = sqrt(2 F b / (k |slope|)), partial;
+        # k b^2/12 |slope| full)
+        for run in (out, lead):
+            f1 = run["f_sun"][0]
+            assert run["face_load_factor_sun_planet"][0] == pytest.approx(
+                float(_iso_k_h_beta(slope[0], b, k, f1)), rel=1e-6)
+            if _iso_k_h_beta(slope[0], b, k, f1) > 2.0:
+                moment = f1 * (b / 2 - math.sqrt(2.0 * f1 * b / (k * abs(slope[0]))) / 3)
+            else:
+                moment = k * b ** 2 / 12 * abs(slope[0])
+            assert abs(run["tilting_moment_sun_planet_Nm"][0]) == pytest.approx(moment, rel=1e-6)
+        assert np.sign(out["tilting_moment_sun_planet_Nm"][0]) == np.sign(lead["tilting_moment_sun_planet_Nm"][0])
         assert abs(out["tilting_moment_sun_planet_Nm"][0]) > 1e-3 * k * b ** 2 / 12 * abs(slope[0])   # not nil
     x = b * np.abs(slope) * (k / b) / (f_mesh / b)
     assert np.max(x) > 2.0   # the partial-contact branch too (the first tilt stays in full contact)
