@@ -348,8 +348,10 @@ def test_axial_runout_tilts_each_mesh_with_the_gear_angle():
     carrier frame): with every body's own tilt at 0, planet k's sun mesh (flank A, face direction
     w_k = z x t_k, t_k at psi_k - alpha_s + 90 deg) sees the face slope w_k . gamma (cos, sin)(phi_s
     + phi_0) = -gamma cos(phi_s + phi_0 - psi_k + alpha_s), and carries the moment k_tilt times it
-    (k b^2 / 12); its K_Hbeta is ISO's linear case with F_beta_y = b |slope|.  The ring mesh sees no
-    sun runout (control), and no runout gives no moment."""
+    (k b^2 / 12) in full face contact; its K_Hbeta is ISO's linear case with F_beta_y = b |slope|.  The
+    ring mesh sees no sun runout (control), and no runout gives no moment.  Changed with the line
+    spring's partial face contact (docs/three-d-dynamics.md): where ISO's x > 2 the face is partly off
+    and the moment is the triangular load's, F (b/2 - L/3), both at the mesh's own load F."""
     gamma, phase = 300e-6, 0.4
     d = three_d_doc(sun={"axial_runout_urad": 1e6 * gamma, "axial_runout_phase_deg": math.degrees(phase)})
     for m in ("sun_planet", "ring_planet"):
@@ -374,10 +376,16 @@ def test_axial_runout_tilts_each_mesh_with_the_gear_angle():
         sim.set_state(state)
         out = sim.outputs()
         slope = -gamma * np.cos(phi_s + phase - psi + gs.alpha_s_rad)
-        np.testing.assert_allclose(out["tilting_moment_sun_planet_Nm"], k * b ** 2 / 12 * slope, rtol=1e-9,
+        f = out["f_sun"]                                              # each mesh's own load
+        assert np.allclose(f, f_mesh, rtol=0.1)
+        x = b * np.abs(slope) * (k / b) / (f / b)
+        # full contact (x <= 2): the tilting spring k b^2/12 slope; partial: the triangle's moment
+        # F (b/2 - L/3), L = sqrt(2 F b / (k |slope|)), the sign of the slope
+        full = k * b ** 2 / 12 * slope
+        partial = np.sign(slope) * f * (b / 2 - np.sqrt(2.0 * f * b / (k * np.maximum(np.abs(slope), 1e-30))) / 3)
+        np.testing.assert_allclose(out["tilting_moment_sun_planet_Nm"], np.where(x <= 2.0, full, partial), rtol=1e-9,
                                    atol=1e-9 * k * b ** 2 / 12 * gamma)
         assert np.max(np.abs(out["tilting_moment_ring_planet_Nm"])) < 1e-9 * k * b ** 2 / 12 * gamma
-        x = b * np.abs(slope) * (k / b) / (f_mesh / b)
         np.testing.assert_allclose(out["face_load_factor_sun_planet"],
                                    np.where(x <= 2.0, 1.0 + 0.5 * x, np.sqrt(2.0 * x)), rtol=1e-6)
     sim0 = Simulator(load_gearset(three_d_doc()), SimulationOptions(speed_rpm=1.0, output_torque_Nm=300.0,
