@@ -141,6 +141,13 @@ def test_energy_balance_with_ring_housing_and_3d_coordinates_struck(case, dampin
     error) falling at least like h^2 from omega h = 1/8 to 1/16 (RK4's own error on the stiff
     undamped modes falls faster there, as in the planar ring's test); a seat coupling that is not
     conservative, or a term missing from the record, would leave a residual that does not fall.
+    Changed with the line spring's partial face contact (docs/three-d-dynamics.md; this set is in
+    partial contact at rest, as the face slices confirm): with the dampers on, the distributed law's
+    residual at 1/8 (5.6e-7 of the disturbance, 1.5e-9 J) already sits at the round-off of the 63 J the
+    shafts move through the run (2e-11 of it) and stops falling, so the damped run takes 1/4 to 1/8,
+    where it falls 16-fold (the face slices' n = 8, the law's discrete twin: 5.2-fold).  Three periods
+    (two before): from the distributed law's start the one-seat run stores only 15 % of the disturbance
+    in two, below the third the helper asks of a run that really moves its energy.
     Every damper off, and (held as a whole) with 5 % bearing, torsional, ring-modal and
     housing-modal damping: the held ring's torsional damper against its turning seat."""
     supports, housing = HOUSINGS[case]
@@ -151,7 +158,7 @@ def test_energy_balance_with_ring_housing_and_3d_coordinates_struck(case, dampin
         d["ring"]["torsional_damping_ratio"] = damping
     gs = load_gearset(d)
     residuals = []
-    for moh in (0.125, 0.0625):
+    for moh in ((0.25, 0.125) if damping else (0.125, 0.0625)):
         sim = Simulator(gs, SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, integrator="rk4",
                                               three_d=True, max_omega_h=moh, housing=housing(),
                                               housing_damping_ratio=damping, ring_damping_ratio=damping),
@@ -163,7 +170,7 @@ def test_energy_balance_with_ring_housing_and_3d_coordinates_struck(case, dampin
             ring_q = 1 + 2 * nqp + np.arange(cr)                        # after the planar and out-of-plane
             state[ring_q] += np.random.default_rng(3).normal(size=cr) * 1e-7
 
-        p, disturbance = housing_disturbed_run(sim, periods=2, nudge=strike)
+        p, disturbance = housing_disturbed_run(sim, periods=3, nudge=strike)
         residuals.append(disturbance_residual(p, disturbance, damping))
     assert residuals[1] < 1e-4 and residuals[0] / residuals[1] > 3.0, residuals
 
