@@ -325,9 +325,13 @@ def test_energy_balance_with_bolt_dampers_under_the_3d_model_on_the_housing(seat
     """The 3-D model (15 deg helix) on the housing's ring seat (the six-coordinate housing 10x softer
     than the tests') or on per-bolt seats (test_elastic_ring_housing3d's flange), its modes displaced,
     the ring's tilt and modes struck, only the bolts' dampers: the balance's residual falls like h^2
-    from omega h = 1/8 to 1/16 (one seat 3.3e-4 -> 7.8e-5 of the disturbance, per-bolt 8.3e-5 ->
-    1.9e-5; without the dampers 1.9e-3 -> 4.9e-4 and 7.8e-4 -> 9.2e-5), while they dissipate 17 and
-    5.6 times the disturbance."""
+    from omega h = 1/4 to 1/8 (one seat 5.6e-5 -> 2.9e-6 of the disturbance, per-bolt 8.4e-5 ->
+    1.5e-5), while they dissipate more than a third of the disturbance (17 and 5.6 times it, measured
+    under the old law).  Changed with the line spring's partial face contact (docs/three-d-dynamics.md;
+    the set is in partial contact at rest): the steps were 1/8 and 1/16 (old law: one seat 3.3e-4 ->
+    7.8e-5); the distributed law's residual is 100 times smaller at 1/8 and from there sits at a floor
+    of a few 1e-6 of the disturbance (1e-10 of the 63 J the shafts move: 5.0e-6 at 1/16, 1.5e-6 at
+    1/32), so the pair moved up an octave."""
     from .dynamics_helpers import housing_disturbed_run
     from .test_elastic_ring_housing import scaled, smooth_waves
     from .test_elastic_ring_housing3d import HOUSINGS, ring3d_doc
@@ -337,7 +341,7 @@ def test_energy_balance_with_bolt_dampers_under_the_3d_model_on_the_housing(seat
                                          support_tangential_damping_N_s_per_m=1500.0)))
     gs = load_gearset(d)
     residuals = []
-    for moh in (0.125, 0.0625):
+    for moh in (0.25, 0.125):
         sim = Simulator(gs, SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, integrator="rk4",
                                               three_d=True, max_omega_h=moh, housing=housing(),
                                               housing_damping_ratio=0.0, ring_damping_ratio=0.0), record=False)
