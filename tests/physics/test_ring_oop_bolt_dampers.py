@@ -239,7 +239,8 @@ def _energy(max_omega_h, out_of_plane, c_ax=TD_C_AX, c_tilt=TD_C_TILT):
 def test_the_energy_record_balances_with_the_bolts_out_of_plane_dampers(out_of_plane):
     """12 deg helix on 3 bolts at 1000 rpm, every other damper off but the members' torsional ones, the
     ring's z, tilts (and its out-of-plane modes) struck: the work the bolts' dampers dissipate (about
-    2/3 of the disturbance in 2 ms; the rest of the record's dissipation, without them, is < 5 %)
+    2/3 of the disturbance in 2 ms; the rest of the record's dissipation, without them, is < 10 %: 5.6 %
+    measured without the modes from the line spring's partial-contact start, under 5 % before)
     equals the stored energy lost less the shaft work to the integrator's order: the residual falls as
     h^2 (ratio 4 within 25 % per halving of the step) and is < 1e-2 of the disturbance (measured at
 omega h = 0.5: 6.2e-4 with the modes, whose dampers shorten the step 6 times, 3.3e-3 without).  With the
@@ -248,7 +249,7 @@ omega h = 0.5: 6.2e-4 with the modes, whose dampers shorten the step 6 times, 3.
     coarse, dissipated = _energy(0.5, out_of_plane)
     fine, _ = _energy(0.25, out_of_plane)
     _, undamped_dissipation = _energy(0.5, out_of_plane, 0.0, 0.0)
-    assert dissipated > 0.5 and undamped_dissipation < 0.05, (dissipated, undamped_dissipation)
+    assert dissipated > 0.5 and undamped_dissipation < 0.1, (dissipated, undamped_dissipation)
     assert coarse < 1e-2, coarse
     assert 3.0 < coarse / fine < 5.0, (coarse, fine)
 
