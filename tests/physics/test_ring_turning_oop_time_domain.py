@@ -43,10 +43,10 @@ def _star_doc(ring_planet_N_per_m: float = 1e6) -> dict:
     return d
 
 
-def _star(d: dict, ring_speed_rad_s: float, **options):
+def _star(d: dict, ring_speed_rad_s: float, torque_Nm: float = 0.1, **options):
     gs = load_gearset(d)
     rpm = -ring_speed_rad_s * gs.teeth["ring"] / gs.teeth["sun"] * 60.0 / (2 * math.pi)   # the sun drives
-    return gs, Simulator(gs, SimulationOptions(input_member="sun", speed_rpm=rpm, output_torque_Nm=0.1,
+    return gs, Simulator(gs, SimulationOptions(input_member="sun", speed_rpm=rpm, output_torque_Nm=torque_Nm,
                                                fixed_member="carrier", three_d=True, ring_out_of_plane=True,
                                                ring_damping_ratio=0.0, **options))
 
@@ -264,10 +264,15 @@ def test_the_energy_record_leaves_exactly_the_turning_terms_work_unbooked(monkey
     pair struck, RK4 at omega h = 0.1, 2 ms.  The record's residual less that of the same run from the
     text without the turning line (the in-plane ring's own unbooked terms are the same in both) is the
     work of -Omega^2 C q - Omega G q' on the recorded out-of-plane rates (trapezoid over the rows) to
-    2 % of its largest (measured 0.4 %); that work is 2.7 % of the disturbance's energy."""
+    2 % of its largest (measured 0.4 %); that work is 2.7 % of the disturbance's energy.
+    Changed with the line spring's partial face contact (docs/three-d-dynamics.md): at 0.1 N m (0.6 N
+    a flank) the ring's out-of-plane tilts put the flanks in partial face contact, where the flank force
+    depends on the face tilt, so the planes no longer decouple and the two runs' in-plane terms part
+    (by 3e-5 J, 2000 times the turning work); at 10 N m (59 N a flank, in full face contact
+    throughout) they decouple again, as the test needs."""
 
     def run():
-        gs, sim = _star(_star_doc(5e8), RING_SPEED, integrator="rk4", max_omega_h=0.1)
+        gs, sim = _star(_star_doc(5e8), RING_SPEED, torque_Nm=10.0, integrator="rk4", max_omega_h=0.1)
         modes, G, C = _python_terms(gs)
         no, nq, nr = len(modes), sim.n_q, sim.model.n_ring_modes
         labels = _labels(modes)
