@@ -88,13 +88,21 @@ def test_static_out_of_plane_deflection_is_the_free_ring_under_the_axial_forces_
 
 # -- 2. the coupled modal model's out-of-plane ring frequency -------------------------------------------
 
+# The linear modal models (full face contact: the flank law and the tilting spring) hold for a set in full
+# face contact at rest.  At 15 deg on the derived supports the helix's overturning moments tilt the
+# bodies until half the face lifts (K_Hbeta 4.1: the line spring's partial face contact, which the face
+# slices confirm, 3.9 / 4.05 at n = 16 / 32), so those small oscillations are not the modal model's;
+# at 3 deg K_Hbeta is 1.5 (|th| a = c / 2: full contact with margin).
+HELIX_FULL_DEG = 3.0
+
 def test_free_vibration_holds_the_coupled_out_of_plane_ring_frequencies():
     """A helical set at a crawl, constant mesh stiffness, every damper off: the 2-nodal-diameter
     out-of-plane bending mode struck, its coordinate rings at the three frequencies the coupled 3-D
     modal model (elastic_ring_modes3d) gives that ring family (mixed with the carrier's and planets'
-    tilts: 1182, 1452, 2297, 2386 Hz for this set), each a peak of the zero-padded, windowed spectrum
-    within a quarter of the run's frequency resolution 1 / T."""
-    gs = load_gearset(undamped(ring3d_doc(15.0)))
+    tilts: 880, 1483, 2492 Hz for this set), each a peak of the zero-padded, windowed spectrum
+    within a quarter of the run's frequency resolution 1 / T.  Changed with the line spring's partial
+    face contact: a 3 deg helix (HELIX_FULL_DEG: full face contact at rest), 15 deg before."""
+    gs = load_gearset(undamped(ring3d_doc(HELIX_FULL_DEG)))
     sim = Simulator(gs, SimulationOptions(speed_rpm=0.05, output_torque_Nm=200.0, three_d=True,
                                           ring_out_of_plane=True, ring_damping_ratio=0.0))
     _, modes = _oop_modes(gs)
