@@ -59,13 +59,16 @@ def test_the_bolts_carry_the_axial_mesh_load_not_the_ring_bearing():
 
 
 def test_free_vibration_holds_the_modal_models_frequencies_on_bolts():
-    """A 15 deg helix at a crawl, every damper off, the ring struck in tilt: its tilt coordinate rings
+    """A 3 deg helix at a crawl, every damper off, the ring struck in tilt: its tilt coordinate rings
     at the frequencies of the coupled 3-D modal model on the same bolts (its in-plane ring modes, the
-    kernel's) whose ring tilt carries > 10 % of the kinetic energy (1666, 1824 Hz for this set), each
+    kernel's) whose ring tilt carries > 10 % of the kinetic energy, each
     a peak of the zero-padded, windowed spectrum within a quarter of the run's resolution 1 / T.
     (The ring's axial mode mixes with the members' rotations, which the run holds at its speed and
-    the modal model leaves free: held as a whole too it is 0.25 % off, so it is not compared.)"""
-    gs = load_gearset(undamped(bolted_doc()))
+    the modal model leaves free: held as a whole too it is 0.25 % off, so it is not compared.)
+    Changed with the line spring's partial face contact: the modal model is the full-contact law's
+    linearisation, and at 15 deg the helix's moments lift half the face at rest (K_Hbeta about 4, as the
+    face slices confirm); at 3 deg the set is in full face contact (15 deg before: 1666, 1824 Hz)."""
+    gs = load_gearset(undamped(bolted_doc(helix_deg=3.0)))
     sim = Simulator(gs, SimulationOptions(speed_rpm=0.05, output_torque_Nm=200.0, three_d=True,
                                           ring_damping_ratio=0.0))
     data = elastic_ring_data(gs)
