@@ -103,11 +103,14 @@ def test_static_start_balances_the_modes_and_the_axial_load_on_the_modal_models_
 # -- 2. the coupled modal model on the same bolts --------------------------------------------------------
 
 def test_free_vibration_on_bolts_holds_the_coupled_out_of_plane_ring_frequencies():
-    """A 15 deg helix at a crawl on 6 bolts, every damper off, the 2-nodal-diameter out-of-plane
+    """A 3 deg helix at a crawl on 6 bolts, every damper off, the 2-nodal-diameter out-of-plane
     bending mode struck: its coordinate rings at the frequencies of the coupled 3-D modal model on the
     same bolts (elastic_ring_modes3d, both its ring expansions) in that ring family, each a peak of the
-    zero-padded, windowed spectrum within a quarter of the run's resolution 1 / T."""
-    gs = load_gearset(undamped(bolted_doc(15.0)))
+    zero-padded, windowed spectrum within a quarter of the run's resolution 1 / T.  Changed with the
+    line spring's partial face contact: the modal model linearises the full-contact law, and at 15 deg
+    (before) the helix's moments lift half the face at rest (K_Hbeta about 4, as the face slices
+    confirm); at 3 deg the set is in full face contact."""
+    gs = load_gearset(undamped(bolted_doc(3.0)))
     sim = _sim(gs, speed_rpm=0.05, output_torque_Nm=200.0, ring_damping_ratio=0.0)
     _, modes = _oop_modes(gs)
     j = next(i for i, m in enumerate(modes) if (m.n, m.branch, m.orientation) == (2, "bending", "cos"))
