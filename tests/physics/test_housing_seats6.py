@@ -240,9 +240,15 @@ def _six_housing(seed: int = 3) -> tuple[np.ndarray, np.ndarray]:
     return M, K
 
 
-def _helical_doc():
+# The linear modal model (physics/housing3d.py) linearises the full-contact mesh law; at 15 deg the helix's
+# moments lift part of the face at rest (the line spring's partial face contact, docs/three-d-dynamics.md),
+# at 3 deg the stage is in full face contact, where the free vibration is the modal model's.
+HELIX_FULL_DEG = 3.0
+
+
+def _helical_doc(helix_deg=15.0):
     from .test_housing_dynamics import undamped
-    d = undamped(doc(3, helix_angle_deg=15.0))      # a helix: the plane couples to the axial and tilting motion
+    d = undamped(doc(3, helix_angle_deg=helix_deg))   # a helix: the plane couples to the axial and tilting motion
     d["sun"]["torsional_stiffness_N_per_m"] = 2e9
     # mass centres off the mesh mid-plane (a seat's tilt moves the bearing's zero there by tilt x z_G),
     # the stations centred on them (a lumped bearing off its stiffness centre is refused)
@@ -302,17 +308,18 @@ def test_the_two_mass_axial_system_in_the_time_domain():
 
 
 def test_free_vibration_spectrum_peaks_at_the_six_direction_modal_model():
-    """A 15 deg helical stage (the plane coupled to the axial and tilting motion), mass centres off
+    """A 3 deg helical stage (the plane coupled to the axial and tilting motion), mass centres off
     the mesh mid-plane, constant mesh stiffness, undamped, the sun at a crawl, on a housing carrying
     the ring's seat in all six directions and the sun's x, y, θ, z, started displaced: the spectrum
     of the housing's, in-plane and central out-of-plane coordinates peaks at physics/housing3d.py's
     modes 3 % clear of every other below 12 kHz to 2e-4 and a tenth of a 2.5 Hz bin (a 0.4 s record;
     measured within 2.7e-4 of 864 Hz, 0.23 Hz).  Control: with the same seats in three directions at
     least two of these lines move by more than twice the tolerance, so the kernel followed the z and
-    tilt coupling."""
+    tilt coupling.  Changed with the line spring's partial face contact: 15 deg before, where the stage
+    is in partial face contact at rest (HELIX_FULL_DEG); the measured figures are the 15 deg run's."""
     from .peaks import peak_frequencies
     from .test_housing_dynamics3d import _separated, coupled_frequencies_hz
-    gs = load_gearset(_helical_doc())
+    gs = load_gearset(_helical_doc(HELIX_FULL_DEG))
     M, K = _six_housing()
     six = SuperElement(M, K, {"ring": (0, 1, 2), "sun": (6, 7, 8)}, "six",
                        seats_out_of_plane={"ring": (3, 4, 5), "sun": (9, -1, -1)})
