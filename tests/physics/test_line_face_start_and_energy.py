@@ -67,10 +67,10 @@ def test_energy_balance_in_partial_contact_with_a_stiffness_wave_and_a_profile_e
     for m in ("sun_planet", "ring_planet"):
         d["mesh"][m].update(model="trapezoidal", transition_fraction=0.1, profile_error_um=[1.0, 0.3])
     gs = load_gearset(d)
-    residuals = []
+    residuals, twins = [], []
     for moh in (0.5, 0.25):
         sim = Simulator(gs, SimulationOptions(speed_rpm=3000.0, output_torque_Nm=300.0, integrator="rk4",
-                                              three_d=True, max_omega_h=moh), record=False)
+                                              three_d=True, max_omega_h=moh))
         sim.start_summary(0.0)
         sim.run(3 * sim.mesh_period_s)
         s = sim.summary()
@@ -78,4 +78,23 @@ def test_energy_balance_in_partial_contact_with_a_stiffness_wave_and_a_profile_e
         p = s["power"]
         assert p["parametric_work_J"] > 0.5 * p["dissipated_J"]              # the wave does work
         residuals.append(abs(p["power_balance_residual_J"]))
+        # the rows' balance (results.py, its numpy twin reference_3d.line_flank_energies): the same work
+        twin = sim.result(discard_s=0.0).power_balance()
+        assert twin["parametric_work_J"] == pytest.approx(p["parametric_work_J"], rel=1e-9)
+        twins.append(abs(twin["power_balance_residual_J"]))
     assert residuals[1] < 1e-3 * p["parametric_work_J"] and residuals[0] / residuals[1] > 3.0, residuals
+    assert twins[1] < 1e-3 * p["parametric_work_J"] and twins[0] / twins[1] > 3.0, twins
+
+
+def test_the_twins_face_springs_are_line_faces():
+    """reference_3d._face_springs (the rows' vectorised E and F_k) against line_face at random faces:
+    open, partial and full contact, either tilt."""
+    from fmu_gearbox.physics.dynamics import reference_3d as R3
+    rng = np.random.default_rng(5)
+    a, k = 0.01, 0.5
+    c, th = rng.normal(0.0, 2e-6, 200), rng.normal(0.0, 2e-4, 200)
+    e, f = R3._face_springs(c, th, a, k)
+    for i in range(len(c)):
+        o = R3.line_face(c[i], th[i], 0.0, 0.0, a, k, 0.0)
+        assert e[i] == pytest.approx(o["E"], rel=1e-12, abs=1e-30) and f[i] == pytest.approx(o["Fk"], rel=1e-12, abs=1e-24)
+    assert np.any(e == 0.0) and np.any(np.abs(c) < np.abs(th) * a) and np.any(c > np.abs(th) * a)

@@ -257,6 +257,62 @@ def line_face(c, th, r, thr, a, k, cm) -> dict:
     return out
 
 
+def _face_springs(c, th, a, k):
+    """line_face's potential E and springs' force Fk (no damper) for arrays of c and th."""
+    c, th = np.asarray(c, dtype=float), np.asarray(th, dtype=float)
+    if not a > 0.0:   # a point contact: the flank law
+        on = c > 0.0
+        return np.where(on, 0.5 * k * c * c, 0.0), np.where(on, k * c, 0.0)
+    u = np.abs(th) * a
+    touching, partial = c + u > 0.0, u > c
+    xi = np.where(partial & touching, c / np.where(u > 0.0, u, 1.0), 0.0)
+    e = np.where(partial, k * u * u * (1 + xi) ** 3 / 12.0, 0.5 * k * c * c + k * a * a * th * th / 6.0)
+    f = np.where(partial, k * u * (1 + xi) ** 2 / 4.0, k * c)
+    return np.where(touching, e, 0.0), np.where(touching, f, 0.0)
+
+
+def line_flank_energies(d3: ThreeDData, q: np.ndarray, comps: dict) -> dict:
+    """The line springs' flank energy and spring force per unit stiffness over recorded states (the
+    twin of gm_kernel.c gm3_line_flank_energy, for results.py's parametric work and the profile error's
+    step form): ``q`` (T, 6 (N + 3)) the states (planar, then out of the plane), ``comps`` per (mesh
+    index, flank index) the centre compressions (T, N) [m] or None.  Returns per the same key (eps, fkk):
+    E / k [m^2] and F_k / k [m], each (T, N) -- the flank law, the tilting spring and a double helix's
+    difference spring in full face contact, the distributed law in partial (line_face; both geometric,
+    the damper's clamping does not enter them).  Not for the elastic ring's out-of-plane modes (their
+    tilt of the ring flanks is the kernel's alone)."""
+    P = np.asarray(q, dtype=float)
+    th_c = P[:, 2]
+    halves = (1.0, -1.0) if d3.helices == 2 else (1.0,)
+    gear_of = {0: L.SUN, 1: L.RING}
+
+    def wobble(b):
+        gamma, phase = d3.wobble[b]
+        if gamma == 0.0:
+            return np.zeros((len(P), 2))
+        ang = (P[:, 3 * b + 2] - th_c) if b < 3 else P[:, L.planet_dof(b - 3) + 2]
+        return gamma * np.stack([np.cos(ang + phase), np.sin(ang + phase)], axis=1)
+
+    out = {}
+    for (mi, fi), comp in comps.items():
+        if comp is None:
+            continue
+        j = gear_of[mi]
+        a = math.sqrt(3.0 * d3.tilt_stiffness[mi] / d3.k_mean[mi])
+        eps, fkk = np.zeros_like(comp), np.zeros_like(comp)
+        for k in range(d3.n):
+            gat, pat = d3.oop(j), d3.oop(3 + k)
+            x = np.concatenate([P[:, gat:gat + 3], P[:, pat:pat + 3]], axis=1)
+            wob = np.concatenate([np.zeros((len(P), 1)), wobble(j), np.zeros((len(P), 1)), wobble(3 + k)], axis=1)
+            th = (x + wob) @ d3.tilt_rows[k, mi, fi] + d3.tilt_offset[k, mi, fi]
+            dq = x @ d3.dh_rows[k, mi, fi]
+            for sg in halves:   # line_face's closed forms (E, Fk) at unit stiffness, over the rows at once
+                e, f = _face_springs(comp[:, k] + sg * dq, th, a, 1.0 / len(halves))
+                eps[:, k] += e
+                fkk[:, k] += f
+        out[(mi, fi)] = (eps, fkk)
+    return out
+
+
 def _pushes_everywhere(c, r, th, thv, dq, dv, a, k, cm, halves) -> bool:
     """Every half touches along its whole face (c +/- dq >= |th| a) and its load per length pushes at
     both ends: there the distributed law is the flank law with the tilting and difference springs."""

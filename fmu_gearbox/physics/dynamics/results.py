@@ -460,23 +460,50 @@ class RunResult:
         The model takes the stiffness as a function of the mesh clock, i.e. of the shaft angles,
         but applies it as a prescribed variation (no reaction torque), so this energy enters
         from outside the equations; the balance counts it explicitly (exact across the jumps of a
-        rectangular wave, which a sampled k' would miss)."""
+        rectangular wave, which a sampled k' would miss).  3-D line springs (docs/three-d-dynamics.md
+        "Partial face contact"): the flank's potential is k eps in full and in partial face contact, so the
+        work is 1/2 (k1 - k0)(eps1 + eps0) with the distributed law's eps = E / k (gm_summary.c does the
+        same; _line_energies)."""
         d = self.sim.data
         P, PL, KT = d.P, d.PL, d.KT
         q = self.r["q"]
         tau_s = P[L.P_ZS] * (q[:, 8] - q[:, 2]) / (2 * math.pi)
         tau_r = -P[L.P_ZR] * (q[:, 5] - q[:, 2]) / (2 * math.pi)
         from .reference import _cubic, _lookup
+        line = self._line_energies()
         total = np.zeros(len(q))
-        for tau, flanks in zip((tau_s, tau_r), self.compressions()):
-            for comp, row, gcol in flanks:
+        for mi, (tau, flanks) in enumerate(zip((tau_s, tau_r), self.compressions())):
+            for fi, (comp, row, gcol) in enumerate(flanks):
                 if comp is None:
                     continue
                 k = _lookup(KT[row], tau[:, None] - PL[None, :, gcol], _cubic(P, row))
-                c2 = np.maximum(comp, 0.0) ** 2
+                if fi == 1 and line is not None:   # the back flank's stiffness scale (the kernel's and the summary's)
+                    k = k * P[L.P_KB_S if mi == 0 else L.P_KB_R]
+                c2 = 2.0 * line[(mi, fi)][0] if line is not None else np.maximum(comp, 0.0) ** 2
                 dw = 0.5 * (k[1:] - k[:-1]) * 0.5 * (c2[1:] + c2[:-1])
                 total[1:] += np.cumsum(dw.sum(axis=1))
         return total
+
+    def _line_energies(self) -> dict | None:
+        """3-D line springs without the elastic ring's out-of-plane modes: per (mesh, flank) index the
+        kept rows' E / k and F_k / k (reference_3d.line_flank_energies); None otherwise (planar, face
+        slices; with the ring's out-of-plane modes, whose tilt of the ring flanks the twin does not
+        have, the flank law's c^2 / 2 and c stay: only the run summary, gm_summary.c, has the
+        distributed law's there)."""
+        sim = self.sim
+        if sim.three_d_columns is None or self._face_sliced() or getattr(sim.options, "ring_out_of_plane", False):
+            return None
+        if getattr(self, "_line_cache", None) is None:
+            from . import reference_3d as R3
+            from .cdata import gearset_text
+            d3 = R3.three_d_data(gearset_text(sim.gearset, three_d=True))
+            c3 = sim.three_d_columns
+            oop = self._rows[self._start:, c3["q"]:c3["q"] + 3 * (self.n_planets + 3)]
+            q = np.concatenate([self.r["q"], oop], axis=1)
+            comps = {(mi, fi): comp for mi, flanks in enumerate(self.compressions())
+                     for fi, (comp, _, _) in enumerate(flanks)}
+            self._line_cache = R3.line_flank_energies(d3, q, comps)
+        return self._line_cache
 
     def profile_error_step_correction(self) -> float:
         """[J] to add to the trapezoid of the external power: with a profile error (static TE) the external
@@ -484,7 +511,8 @@ class RunResult:
         gm_kernel.c), whose trapezoid on the rows is replaced by the step's exact form
         -/+ 1/2 (F_k0 + F_k1) (e1 - e0): e(tau) is piecewise linear in the clock, its sampled slope aliases
         into the trapezoid where the difference of e does not (gm_summary.c does the same).  The line law
-        (F_k = k c); face slices keep the trapezoid (their spring force is not k c).  0 without an error."""
+        (F_k = k c; 3-D line springs F_k = k fkk, the distributed law's: _line_energies); face slices keep
+        the trapezoid (their spring force is not k c).  0 without an error."""
         d = self.sim.data
         P, PL, KT, ET = d.P, d.PL, d.KT, d.ET
         if not P[L.P_HAS_TE] > 0.0 or self._face_sliced():
@@ -494,16 +522,18 @@ class RunResult:
         clocks = (P[L.P_ZS] * (q[:, 8] - q[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (q[:, 5] - q[:, 2]) / (2 * math.pi))
         rates = (P[L.P_ZS] * (v[:, 8] - v[:, 2]) / (2 * math.pi), -P[L.P_ZR] * (v[:, 5] - v[:, 2]) / (2 * math.pi))
         total = 0.0
-        for tau, tauv, flanks, e_row, e_col in zip(clocks, rates, self.compressions(), (L.E_SUN, L.E_RING),
-                                                   (L.L_GS, L.L_GR)):
+        line = self._line_energies()
+        for mi, (tau, tauv, flanks, e_row, e_col) in enumerate(zip(clocks, rates, self.compressions(),
+                                                                   (L.E_SUN, L.E_RING), (L.L_GS, L.L_GR))):
             arg = tau[:, None] - PL[None, :, e_col]   # both flanks: the drive flank's clock (gm_kernel.c)
             e = _lookup(ET[e_row], arg, _cubic(P, e_row, te=True))
             e_rate = _lookup_slope(ET[e_row], arg, _cubic(P, e_row, te=True)) * tauv[:, None]
-            for (comp, k_row, k_col), sign, scale in zip(flanks, (-1.0, 1.0), (1.0, P[L.P_KB_S] if e_row == L.E_SUN
-                                                                               else P[L.P_KB_R])):
+            for fi, ((comp, k_row, k_col), sign, scale) in enumerate(zip(flanks, (-1.0, 1.0), (1.0, P[L.P_KB_S] if e_row == L.E_SUN
+                                                                                              else P[L.P_KB_R]))):
                 if comp is None:
                     continue
-                force = scale * _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col], _cubic(P, k_row)) * np.maximum(comp, 0.0)
+                spring = line[(mi, fi)][1] if line is not None else np.maximum(comp, 0.0)
+                force = scale * _lookup(KT[k_row], tau[:, None] - PL[None, :, k_col], _cubic(P, k_row)) * spring
                 step = 0.5 * (force[1:] + force[:-1]) * np.diff(e, axis=0)
                 trapezoid = 0.5 * (force[1:] * e_rate[1:] + force[:-1] * e_rate[:-1]) * np.diff(t)[:, None]
                 total += sign * float(np.sum(step - trapezoid))
