@@ -225,11 +225,14 @@ def test_a_stiff_ring_seat_runs_as_rigid_ground_to_one_over_its_stiffness(case):
 @pytest.mark.parametrize("case, damping", [("held", 0.0), ("bolts", 0.0), ("bolts_oop", 0.0), ("bolts_oop", 0.05)])
 def test_energy_balance_with_the_ring_seat_moving_in_z_and_tilt(case, damping):
     """RK4, 15 deg helix, the nine-coordinate housing (the ring's seat z, tilts coupled to its x): the
-    housing's modes displaced, the ring's modes and its tilt struck, two mesh periods: shaft work +
+    housing's modes displaced, the ring's modes and its tilt struck, three mesh periods: shaft work +
     parametric work = dissipation + change of stored energy, the residual falling at least like h^2
     from omega h = 1/8 to 1/16 (a seat term that is not the exact gradient of the energy counted, or a
     reaction missing from the housing, leaves a residual that does not fall).  Undamped, and with 5 %
-    damping everywhere plus the bolts' axial and tilting dampers (their seat's share)."""
+    damping everywhere plus the bolts' axial and tilting dampers (their seat's share).  Three periods
+    (two before the line spring's partial face contact): from the distributed law's start the undamped
+    out-of-plane run stored less than the third of the disturbance in two that the helper asks of a
+    run that really moves its energy."""
     supports = 0 if case == "held" else 6
     oop = case == "bolts_oop"
     d = undamped(smooth_waves(bolted_doc() if supports else ring3d_doc(0, helix_deg=15.0)))
@@ -270,7 +273,7 @@ def test_energy_balance_with_the_ring_seat_moving_in_z_and_tilt(case, damping):
             if len(omega_o):
                 state[1 + 2 * nqp + cr - len(omega_o) + np.arange(len(omega_o))] += delta_o
 
-        p, disturbance = housing_disturbed_run(sim, periods=2, nudge=strike)
+        p, disturbance = housing_disturbed_run(sim, periods=3, nudge=strike)
         disturbance += 0.5 * float(np.sum((omega_o * delta_o) ** 2))
         residuals.append(disturbance_residual(p, disturbance, damping))
     assert residuals[1] < 1e-4 and residuals[0] / residuals[1] > 3.0, residuals
