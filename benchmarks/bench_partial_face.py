@@ -1,7 +1,8 @@
 """The cost of the line spring's partial face contact (docs/three-d-dynamics.md "Partial face contact"):
 CPU and wall time of a 3-D Simulator run on two trees (before and after a kernel change), interleaved,
 best of N each: a full-contact run (guo2014-pg-b, spur: the old law's code path plus the faces' tilts
-computed for every flank) and a partial-contact one (the 15 deg test set at 300 N m).
+computed for every flank) and a partial-contact one (the 15 deg test set at 300 N m), each without and
+with the run summary (which takes the line springs' flank energies at every step: gm3_line_flank_energy).
 
     python benchmarks/bench_partial_face.py OLD_TREE NEW_TREE [ROUNDS]
 
@@ -24,11 +25,15 @@ d3 = doc(3, helix_angle_deg=15.0)
 cases = {"full_contact_guo2014_pg_b": load_gearset("guo2014-pg-b"), "partial_contact_15deg": load_gearset(d3)}
 out = {}
 for name, gs in cases.items():
-    sim = Simulator(gs, SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, three_d=True))
-    dur = 400 * sim.mesh_period_s
-    c0, w0 = time.process_time(), time.perf_counter()
-    sim.run(dur)
-    out[name] = {"cpu_s": time.process_time() - c0, "wall_s": time.perf_counter() - w0}
+    for summary in (False, True):   # the run summary samples every step (its parametric work: gm_summary.c)
+        sim = Simulator(gs, SimulationOptions(speed_rpm=1000.0, output_torque_Nm=300.0, three_d=True), record=False)
+        if summary:
+            sim.start_summary(0.0)
+        dur = 400 * sim.mesh_period_s
+        c0, w0 = time.process_time(), time.perf_counter()
+        sim.run(dur)
+        out[name + ("_summary" if summary else "")] = {"cpu_s": time.process_time() - c0,
+                                                        "wall_s": time.perf_counter() - w0}
 print(json.dumps(out))
 """
 
