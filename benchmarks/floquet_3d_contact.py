@@ -4,8 +4,8 @@
 The set: tests/steady/test_steady_three_d.py's helical 3-D set (3 planets, 15 deg helix, ring held,
 sun input) at 100 N m with a 45 % first harmonic of mesh stiffness.  At each speed:
 
-- ``diagnose``: the largest multiplier of the balance at H = 6 (default samples) with and without
-  the tilting rows' saltation (saltation.tilting_flanks), the same orbit's monodromy from
+- ``diagnose``: the largest multiplier of the balance at H = 6 (default samples), the same orbit's
+  monodromy from
   Jacobians at 2x / 4x / 8x the samples (the orbit unchanged: the monodromy's sampling alone), the
   balance at 4x the samples (orbit and monodromy), and at H = 12;
 - ``timedomain``: two Simulator runs from the orbit (512 steps a mesh), one displaced by 1e-3 of
@@ -66,27 +66,18 @@ def refined(s, factor):
     return prob._sampled_floquet(g, s.coefficients, None, s.speed_rpm).max_modulus
 
 
-def without_tilting(fn):
-    keep = saltation.tilting_flanks
-    saltation.tilting_flanks = api.tilting_flanks = lambda g: False
-    try:
-        return fn()
-    finally:
-        saltation.tilting_flanks = api.tilting_flanks = keep
 
 
 def diagnose(rpm):
     t0 = time.process_time()
     s = solve(rpm)
     loss = float(np.max(s.loss_fraction))
-    row = {"rpm": rpm, "loss": loss, "grazing": s.grazing, "H6": s.stability.max_modulus,
-           "H6_no_tilt": without_tilting(lambda: solve(rpm).stability.max_modulus)}
+    row = {"rpm": rpm, "loss": loss, "grazing": s.grazing, "H6": s.stability.max_modulus}
     for f in (2, 4, 8):
         row[f"H6_mono{f}x"] = refined(s, f)
     row["H6_N4x"] = solve(rpm, samples=4 * (8 * 6 + 8)).stability.max_modulus
     s12 = solve(rpm, harmonics=12)
     row["H12"] = s12.stability.max_modulus
-    row["H12_no_tilt"] = without_tilting(lambda: solve(rpm, harmonics=12).stability.max_modulus)
     row["H12_mono4x"] = refined(s12, 4)
     row["planar_H6"] = solve(rpm, three_d=False).stability.max_modulus
     row["cpu_s"] = time.process_time() - t0

@@ -177,21 +177,24 @@ def test_energy_balance_with_ring_housing_and_3d_coordinates_struck(case, dampin
 
 # -- 4. free vibration at the coupled modal model's frequencies --------------------------------------------
 
-TOLERANCE = 2e-3
+TOLERANCE = 1e-3    # measured within 3e-4 (in full face contact at rest; the 15 deg set's 1.3e-3 had the crawl's sidebands)
 
 @pytest.mark.parametrize("case", ["one_seat", "per_bolt"])
 def test_free_vibration_rings_at_the_coupled_3d_modal_frequencies(case):
-    """A 15 deg helix at a crawl on 6 bolts (test_elastic_ring_3d_bolts' set), every damper off, the
-    ring struck in tilt: its tilt rings at the frequencies of physics/ring_housing3d.py's coupled
-    model (in-plane ring modes only, as the kernel without out_of_plane; its own matrices) whose ring
-    tilt carries > 10 % of the kinetic energy, each a peak of the zero-padded, windowed spectrum
-    within 0.2 % (0.2 s: a resolution of 5 Hz; the housing moves some by more than 0.5 %).
+    """A 3 deg helix at a crawl on 6 bolts (test_elastic_ring_3d_bolts' set, in full face contact at
+    rest: the linear modal model's state -- at its 15 deg the helix's moments lift half the face),
+    every damper off, the ring struck in tilt: its tilt rings at the frequencies of
+    physics/ring_housing3d.py's coupled model (in-plane ring modes only, as the kernel without
+    out_of_plane; its own matrices) whose ring tilt carries > 10 % of the kinetic energy, a peak of
+    the zero-padded, windowed spectrum within 0.1 % of one mode of each cluster of them (0.4 s: a
+    resolution of 5 Hz; the housing splits each tilt pair by up to 4.5 Hz, one peak to this
+    spectrum, and moves them by more than 0.2 %).
     (As on rigid ground, the modes led by the members' rotations, which the run holds at its speed
     and the modal model leaves free, are not compared.)"""
     from fmu_gearbox.physics.ring_housing3d import build_ring_housing_model3d, ring_housing_modes3d
 
     se = coupled_housing() if case == "one_seat" else flange_housing(6, k_flange=1e8, k_frame=3e8)
-    gs = load_gearset(undamped(bolted_doc()))
+    gs = load_gearset(undamped(bolted_doc(helix_deg=3.0)))
     tilts = (index3d(1, 4), index3d(1, 5))    # the ring (body 1): theta_1, theta_2
 
     def targets_of(housing):
@@ -202,7 +205,7 @@ def test_free_vibration_rings_at_the_coupled_3d_modal_frequencies(case):
 
         return [m.frequency_hz for m in ring_housing_modes3d(model) if m.frequency_hz > 1.0 and ring_tilt_share(m) > 0.1]
 
-    duration = 0.2
+    duration = 0.4
     targets = targets_of(se)
     assert len(targets) >= 2
     # the housing moves them by more than the test's tolerance (the rigid-ground frequencies would fail)
@@ -220,11 +223,18 @@ def test_free_vibration_rings_at_the_coupled_3d_modal_frequencies(case):
     x = (x - x.mean()) * np.hanning(x.size)
     spec = np.abs(np.fft.rfft(x, 16 * x.size))
     f = np.fft.rfftfreq(16 * x.size, float(np.mean(np.diff(t))))
-    for target in targets:
-        near = np.abs(f - target) < 2.0 / duration
-        assert spec[near].max() > 0.02 * spec.max(), (target, targets)    # a peak of the response
+    # modes closer than the resolution are one peak here: clusters of them
+    clusters = [[targets[0]]]
+    for target in targets[1:]:
+        if target - clusters[-1][-1] < 2.0 / duration:
+            clusters[-1].append(target)
+        else:
+            clusters.append([target])
+    for cluster in clusters:
+        near = np.abs(f - np.mean(cluster)) < 2.0 / duration
+        assert spec[near].max() > 0.02 * spec.max(), (cluster, targets)    # a peak of the response
         peak = f[near][np.argmax(spec[near])]
-        # measured within 1.3e-3 (the ring's slow drift at the crawl puts sidebands ~6 Hz either side)
+        target = min(cluster, key=lambda m: abs(m - peak))
         assert abs(peak - target) < TOLERANCE * target, (peak, target, targets)
 
 

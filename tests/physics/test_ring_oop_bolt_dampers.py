@@ -255,14 +255,16 @@ omega h = 0.5: 6.2e-4 with the modes, whose dampers shorten the step 6 times, 3.
 
 
 def test_a_dominant_out_of_plane_mode_decays_at_the_damped_modal_models_rate():
-    """15 deg helix at a crawl on 6 bolts, only the bolts' dampers (c_ax 100 N s/m, c_tilt 0.1 N m s/rad per
-    bolt), the 2-nodal-diameter out-of-plane bending mode struck: its coordinate is fitted over the
-    10 ms run (about 37 periods, the amplitude falling by e^-2.7) as a sum of damped sinusoids, one per
-    peak of its spectrum (decay rates and frequencies free, starting at 0 decay: the fit does not see
-    the modal model).  The dominant component (3713.5 Hz) decays at -Re(lambda) of damped_modes3d's
-    eigenvalue nearest it (266.7 1/s; measured 272.5, +2.2 %, 271.9 from a 20 ms run: the run holds
-    the members at their speed where the modal model leaves them free, as for the frequencies in
-    test_elastic_ring_3d_bolts) within 5 %; without the dampers the same fit gives < 1 1/s."""
+    """3 deg helix at a crawl on 6 bolts (in full face contact at rest, the modal model's state: at 15 deg
+    the helix's moments lift half the face), only the bolts' dampers (c_ax 100 N s/m, c_tilt 0.1 N m s/rad
+    per bolt), the 2-nodal-diameter out-of-plane bending mode struck: its coordinate is fitted over the
+    20 ms run (about 80 periods) as a sum of damped sinusoids, one per peak of its spectrum (decay rates
+    and frequencies free, starting at 0 decay: the fit does not see the modal model).  The dominant
+    component (4002.8 Hz; the model's 4002.0) decays at -Re(lambda) of damped_modes3d's eigenvalue
+    nearest it (386.1 1/s; measured 396.1, +2.6 %: the run holds the members at their speed where the
+    modal model leaves them free, as for the frequencies in test_elastic_ring_3d_bolts; a 10 ms run
+    does not part it from its 2 kHz neighbour, +9 %) within 5 %; without the dampers the same fit gives
+    < 1 1/s (0.05)."""
     from scipy.optimize import least_squares
     from scipy.signal import find_peaks
 
@@ -270,7 +272,7 @@ def test_a_dominant_out_of_plane_mode_decays_at_the_damped_modal_models_rate():
     from fmu_gearbox.physics.ring_out_of_plane import free_out_of_plane_modes, out_of_plane_ring_data
 
     def decay(c_ax, c_tilt):
-        gs = load_gearset(_td_doc(15.0, c_ax=c_ax, c_tilt=c_tilt, held_members=True))
+        gs = load_gearset(_td_doc(3.0, c_ax=c_ax, c_tilt=c_tilt, held_members=True))
         sim = _td_sim(gs, speed_rpm=0.05)
         data = elastic_ring_data(gs)
         modes = free_out_of_plane_modes(out_of_plane_ring_data(gs, data).section, data.nodal_diameters)
@@ -278,7 +280,7 @@ def test_a_dominant_out_of_plane_mode_decays_at_the_damped_modal_models_rate():
         state = sim.get_state()
         state[1 + sim.n_q - len(modes) + j] += 1e-7
         sim.set_state(state)
-        duration = 0.01
+        duration = 0.02
         sim.run(duration, chunk_s=duration / 4)
         rows = sim.rows()[::4]   # every 4th step: 19 us, 5 samples per period at 10 kHz
         t = rows[:, 0] - rows[0, 0]
@@ -301,7 +303,7 @@ def test_a_dominant_out_of_plane_mode_decays_at_the_damped_modal_models_rate():
         p0 = np.ravel([[0.0, 2.0 * np.pi * f] for f in peaks])
         fit = least_squares(residual, p0, x_scale=100.0, diff_step=1e-6)
         assert np.sqrt(np.mean(fit.fun ** 2)) < 0.1   # the sum of damped sinusoids holds the run
-        k = int(np.argmin(np.abs(fit.x[1::2] - 2.0 * np.pi * 3713.5)))
+        k = int(np.argmin(np.abs(fit.x[1::2] - 2.0 * np.pi * 4002.0)))
         return gs, fit.x[2 * k], fit.x[2 * k + 1]
 
     gs, sigma, omega = decay(100.0, 0.1)

@@ -131,14 +131,13 @@ def test_no_tilting_moment_switch_under_the_distributed_face_law():
     carried compression-sign columns with their saltations (this test measured them: the propagator
     4.2 % off with them, 61 % without).  Changed with the line spring's partial face contact
     (docs/three-d-dynamics.md "Partial face contact"): the law k/(2a) <c + th s>_+ is continuous with
-    its Jacobian as c crosses 0 (and +-|th| a), so there is no switch to locate: saltation.tilting_flanks
-    is False, the flanks carry only the force columns, and at this set-up the sun flanks no longer lose
+    its Jacobian as c crosses 0 (and +-|th| a), so there is no switch to locate: the flanks carry
+    only the force columns, and at this set-up the sun flanks no longer lose
     contact (the distributed law holds the tilted face on at its leading end)."""
     s = steady_state(three_d_doc(3, 15.0), RPM, TORQUE_NM, fixed_member="ring", overrides=WAVE,
                      options=SteadyOptions(harmonics=12), three_d=True)
     assert s.converged
     g, p, T, N, orbit, t, x, v, D = _setup(s)
-    assert not S.tilting_flanks(g)
     state = S.gear_contact(g, t, x, v, p)
     assert state.shape[1] == 4 * g.n_planets                 # no compression-sign columns
     assert s.loss_fraction.max() == 0.0

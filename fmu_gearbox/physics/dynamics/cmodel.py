@@ -165,7 +165,9 @@ def parse_info(text: str) -> dict:
                      # the start on rolling-element planet bearings (gm_model.c nonlinear_start): the Newton
                      # steps that settled it, or, where the rollers hold no equilibrium and the start stays
                      # the linear bearing's, the steps taken before giving up
-                     "static_start.rollers_newton_steps", "static_start.rollers_unsettled"):
+                     "static_start.rollers_newton_steps", "static_start.rollers_unsettled",
+                     # ... and on the 3-D line springs' partial face contact (the same two kinds)
+                     "static_start.line_face_newton_steps", "static_start.line_face_unsettled"):
             info[key] = int(words[0])
         elif key == "static_start.soft_direction":   # a soft direction the load drives far (gm_model.c)
             info[key] = rest

@@ -30,7 +30,7 @@ from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MIN_SAMPLES, COARSE_SPA
 from .gear import DENSE_STATISTICS, GearSystem
 from .harmonics import Basis, harmonic_set
 from .resume import arclength_curve
-from .saltation import gear_contact, gear_margins, gear_saltations, grazing, tilting_flanks
+from .saltation import gear_contact, gear_margins, gear_saltations, grazing
 from .sweep import sweep_values
 
 MESHES = ("sun_planet", "ring_planet")
@@ -487,10 +487,6 @@ class Problem:
             largest = max(1, min(FLOQUET_GROUP, b.samples // (FLOQUET_MESH_SAMPLES * g.periods)))
             if contact is None:
                 contact = g.contact_state(b.tau * T, b.phi @ X, (b.dphi @ X) / T, speed)
-            if tilting_flanks(g):
-                # the 3-D flanks' compression signs too: the tilting moment switches there, also
-                # inside a clamped stretch (saltation.gear_contact)
-                contact = gear_contact(g, b.tau * T, b.phi @ X, (b.dphi @ X) / T, speed, mesh=contact)
             # a sweep meets the same contact pattern at speed after speed: its groups kept
             key = (contact.shape, largest, np.packbits(contact).tobytes())
             cache = self.__dict__.setdefault("_groups", {})
@@ -499,8 +495,7 @@ class Problem:
                     cache.clear()
                 cache[key] = groups(contact, largest)
             idx, spans = cache[key]
-            if (coarse and self.options.floquet_accuracy == "verdict" and not tilting_flanks(g)
-                    and not np.any(contact != contact[0])):
+            if coarse and self.options.floquet_accuracy == "verdict" and not np.any(contact != contact[0]):
                 stab = self._coarse_floquet(g, X, lin, speed, contact, largest, T, idx)
                 if stab is not None:
                     return stab

@@ -32,7 +32,7 @@ jumps there, and its change of contact state -- with c of one sign -- is located
 (``clamp_changes``: no saltation).  Only an untilted flank (th = 0) keeps the flank law's step of the
 damper c_m max(w, 0) at c = 0, the surface ``jumps`` saltates.  The moment no longer switches inside a
 clamped stretch (it did while the tilting spring acted for c > 0 alone), so the flanks need no second
-state (``tilting_flanks``).
+contact state.
 """
 
 from __future__ import annotations
@@ -387,17 +387,6 @@ def gear_bearing_compressions(g, t, x, v, p) -> np.ndarray:
             else:
                 h[:, 3 + k] = np.hypot(rel_r, rel_t) - gap_p
     return h
-
-
-def tilting_flanks(g) -> bool:
-    """Whether the GearSystem g's flanks carry a tilting moment that switches where the flanks'
-    contact state (force > 0) does not show it: never any more.  The 3-D line spring's moment was
-    kt th + ct th' while the centre compression c > 0 -- also where the force was clamped at 0 -- and
-    jumped where c crossed 0 inside a clamped stretch; the distributed law (csrc/model/gm_kernel.c
-    ``x3_face_law``; docs/three-d-dynamics.md "Partial face contact") carries the moment of its
-    load per length, which falls with the load continuously (force, moment and their Jacobians) to 0
-    at lift-off.  Kept for its callers (api.py), always False."""
-    return False
 
 
 def face_slices(g) -> int:
