@@ -463,6 +463,20 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
     axial_mesh, tilt_moment, khb = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
     partial = np.zeros((n, 2, 2), dtype=bool)   # the line springs' flanks in partial face contact
     planet_force = np.zeros((n, 3))   # the planets' in-plane internal loads: f_r, f_t, spin torque
+
+    def put_flank_load(F, M, D, k, mi, j, key, grad, row, trow, drow, gat, pat):
+        """A flank's force F (line of action), tilting moment M and double-helix difference D on its
+        members: planet k's mesh mi with central gear j (the sliced and the partial-contact laws')."""
+        rec[key][k] = F
+        f_gear[j] -= F * grad[:2]
+        q_gear[j] -= F * grad[2]
+        planet_force[k] -= F * grad[3:]
+        f_oop = -F * row - M * trow - D * drow
+        tilt_moment[k, mi] += M
+        axial_mesh[k, mi] += -F * row[3] - D * drow[3]
+        f3[gat:gat + 3] += f_oop[:3]
+        f3[pat:pat + 3] += f_oop[3:]
+
     for k in range(n):
         i0 = L.planet_dof(k)
         zeta, eta, phi = q[i0:i0 + 3]
@@ -523,15 +537,7 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
                     p_ext += te_sign * spring * te_rate
                     if fl == loaded:
                         khb[k, mi] = flank_khb
-                    rec[keys[(mesh, fl)]][k] = F
-                    f_gear[j] -= F * grad[:2]
-                    q_gear[j] -= F * grad[2]
-                    planet_force[k] -= F * grad[3:]
-                    f_oop = -F * row - M * trow - D * drow
-                    tilt_moment[k, mi] += M
-                    axial_mesh[k, mi] += -F * row[3] - D * drow[3]
-                    f3[gat:gat + 3] += f_oop[:3]
-                    f3[pat:pat + 3] += f_oop[3:]
+                    put_flank_load(F, M, D, k, mi, j, keys[(mesh, fl)], grad, row, trow, drow, gat, pat)
                     continue
                 dq, dv = drow @ x_oop, drow @ v_oop
                 a_half = math.sqrt(3.0 * d3.tilt_stiffness[mi] / d3.k_mean[mi])
@@ -557,16 +563,8 @@ def evaluate_3d(q, v, tref, U, data, d3: ThreeDData):
                         pe += o["E"]
                         pd += o["P"]
                     p_ext += te_sign * spring * te_rate
-                    rec[keys[(mesh, fl)]][k] = F
-                    f_gear[j] -= F * grad[:2]
-                    q_gear[j] -= F * grad[2]
-                    planet_force[k] -= F * grad[3:]
-                    D = D if d3.helices == 2 else 0.0
-                    f_oop = -F * row - M * trow - D * drow
-                    tilt_moment[k, mi] += M
-                    axial_mesh[k, mi] += -F * row[3] - D * drow[3]
-                    f3[gat:gat + 3] += f_oop[:3]
-                    f3[pat:pat + 3] += f_oop[3:]
+                    put_flank_load(F, M, D if d3.helices == 2 else 0.0, k, mi, j, keys[(mesh, fl)], grad, row, trow,
+                                   drow, gat, pat)
                     continue
                 F = kf * comp + cm * rate
                 if F < 0.0 and not always:
