@@ -43,7 +43,8 @@ int gm_table_jumps(const double *row, int m, double jt[][2], int max);
  * interpolant's kinks at every sample are a roughness at the m-th harmonic of the mesh, 2e-6 of a
  * 45 % first-harmonic wave at m = 1024 -- a few hundredths of a newton on seed 000's 16 kN mesh,
  * which set the accuracy floor of the steady state's peaks and of every comparison with it
- * (docs/steady-state.md "Accuracy") -- the cubic's error is 2e-9 of it, and it has no kink.
+ * (docs/steady-state.md "Peaks on the orbit") -- the cubic's error is below 1e-8 of the wave's
+ * amplitude (docs/dynamics.md "Tables"), and it has no kink.
  *
  * A non-finite tau (a state gone NaN or infinite) makes x NaN: converting that to int is undefined
  * (x86 gives INT_MIN, an index far outside the table, which crashed fmi2DoStep before the kernel's
