@@ -21,14 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-import fmu_gearbox as fg
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # the tree's tests: the set-up is theirs
 
-GEAR = {"carrier.bearing_to": "housing", "carrier.bearing_stiffness_N_per_m": 1.8947e9,
-        "mesh.sun_planet.model": "fourier", "mesh.ring_planet.model": "fourier",
-        "mesh.sun_planet.fourier_cos": [0.45], "mesh.ring_planet.fourier_cos": [0.45],
-        "mesh.sun_planet.profile_error_um": [10], "mesh.ring_planet.profile_error_um": [10],
-        "mesh.sun_planet.backlash_um": 133.3}
-KEY = "mesh.ring_planet.backlash_um"
+import fmu_gearbox as fg  # noqa: E402
+from tests.steady.test_subharmonic import BACKLASH as KEY, GEAR  # noqa: E402  (one set-up for both)
 SPEED, TORQUE = 300.88, 5000.0
 VALUES = list(np.linspace(7.5, 3.5, 17))
 CHECK_AT = (6.2, 6.0, 5.0, 4.5, 4.0)          # backlash [um]: the 2T point nearest each, per branch
