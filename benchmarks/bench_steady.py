@@ -161,6 +161,18 @@ def baseline_sweep(baseline: str, lo: float, hi: float, n_speeds: int) -> dict:
     return json.loads(out.strip().splitlines()[-1])
 
 
+def td_curve(speeds, steps_per_mesh: int, transient_periods: int, common: dict, repeats: int = 1):
+    """Time integration of every speed at one rung: (the best wall time [s], the best processor time
+    [s] of ``repeats`` runs, the last run's responses)."""
+    wall = cpu = np.inf
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        tds = [time_domain_response(PRESET, s, TORQUE_NM, transient_periods=transient_periods,
+                                    steps_per_mesh=steps_per_mesh, **common) for s in speeds]
+        wall, cpu = min(wall, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    return wall, cpu, tds
+
+
 def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str | None = None) -> dict:
     hb_opt = SteadyOptions(harmonics=HB_HARMONICS)
     check = case["check_hz"]
@@ -208,7 +220,7 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
     # its speed to others' processes
     # its processor time too (both sides run on one thread: what the work costs, whatever the
     # others' load)
-    hb_s = td_s = hb_cpu = td_cpu = base_s = base_cpu = own_s = own_cpu = full_s = full_cpu = np.inf
+    hb_s = hb_cpu = base_s = base_cpu = own_s = own_cpu = full_s = full_cpu = np.inf
     base = None
     for _ in range(REPEATS):
         run = time_sweep(lo, hi, n_speeds, common)
@@ -228,24 +240,14 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
             # and this version in a subprocess as well: like against like
             own = baseline_sweep(HERE_TREE, lo, hi, n_speeds)
             own_s, own_cpu = min(own_s, own["wall_s"]), min(own_cpu, own["cpu_s"])
-    for _ in range(REPEATS):
-        t0, c0 = time.perf_counter(), time.process_time()
-        tds = [time_domain_response(PRESET, s, TORQUE_NM, transient_periods=chosen["transient_periods"],
-                                    steps_per_mesh=chosen["steps_per_mesh"], **common) for s in speeds]
-        td_s, td_cpu = min(td_s, time.perf_counter() - t0), min(td_cpu, time.process_time() - c0)
-    t0 = time.perf_counter()
-    tds_default = [time_domain_response(PRESET, s, TORQUE_NM, transient_periods=100, steps_per_mesh=64, **common)
-                   for s in speeds]
-    td_default_s = time.perf_counter() - t0
+    td_s, td_cpu, tds = td_curve(speeds, chosen["steps_per_mesh"], chosen["transient_periods"], common, REPEATS)
+    td_default_s, _, tds_default = td_curve(speeds, 64, 100, common)
     diff = max(error(p, t) for p, t in zip(fr.points, tds))
     diff_default = max(error(p, t) for p, t in zip(fr.points, tds_default))
     first = FIRST_VERSION_RUNG.get(name)
     td_first_s = None
     if first is not None and first != (chosen["steps_per_mesh"], chosen["transient_periods"]):
-        t0 = time.perf_counter()
-        for s in speeds:
-            time_domain_response(PRESET, s, TORQUE_NM, transient_periods=first[1], steps_per_mesh=first[0], **common)
-        td_first_s = time.perf_counter() - t0
+        td_first_s = td_curve(speeds, first[0], first[1], common)[0]
 
     # 4. the ratio at other accuracies: the harmonic balance at other harmonic counts, each against
     # the cheapest rung of the ladder with at most its error, both over the 200 speeds, each side
@@ -262,14 +264,7 @@ def run_case(name: str, case: dict, n_speeds: int, common: dict, baseline: str |
         if rung is not None:
             key = (rung["steps_per_mesh"], rung["transient_periods"])
             if key not in td_times:
-                best = np.inf
-                for _ in range(REPEATS):
-                    t0 = time.perf_counter()
-                    for sp in speeds:
-                        time_domain_response(PRESET, sp, TORQUE_NM, transient_periods=key[1], steps_per_mesh=key[0],
-                                             **common)
-                    best = min(best, time.perf_counter() - t0)
-                td_times[key] = best
+                td_times[key] = td_curve(speeds, key[0], key[1], common, REPEATS)[0]
             row.update(td_s=td_times[key], ratio=td_times[key] / sweep_s)
         work.append(row)
 
