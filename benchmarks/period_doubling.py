@@ -50,7 +50,7 @@ def compare(point):
     scale = float(np.max(np.abs(W[1])))
     F = point.time_series(512)["force_N"]
     return {"backlash_um": point.parameter, "stable": bool(point.stable), "max_multiplier": point.stability.max_modulus,
-            "grazing": bool(point.grazing),
+            "grazing": bool(point.grazing), "kink": bool(point.kink), "residual": float(point.residual),
             "td_repeat_2T": float(np.max(np.abs(W[1] - W[0])) / scale),
             "td_halves_differ": float(np.max(np.abs(W[1, :W.shape[1] // 2] - W[1, W.shape[1] // 2:])) / scale),
             "odd_rms_ring1_hb": float(odd_rms(F)[RING_1]), "odd_rms_ring1_td": float(odd_rms(W[1])[RING_1]),
@@ -84,15 +84,18 @@ def run(harmonics):
                 rows.append(compare(p))
         out["branches"].append({**info, "points": len(pts), "range": [min(p.parameter for p in pts),
                                                                        max(p.parameter for p in pts)],
-                                "stable_points": int(sum(p.stable for p in pts)), "checks": rows})
+                                "stable_points": int(sum(p.stable for p in pts)),
+                                "kink_points": int(sum(p.kink for p in pts)), "checks": rows})
         print(f"  2T branch from {info['from_parameter']}: multiplier {info['multiplier']:.4f}, {info['start']} at "
               f"{info['start_parameter']:.4g}; {len(pts)} points over {out['branches'][-1]['range']}, "
-              f"{out['branches'][-1]['stable_points']} stable; {info['ended']}")
+              f"{out['branches'][-1]['stable_points']} stable, {out['branches'][-1]['kink_points']} accepted on a "
+              f"contact kink; {info['ended']}")
         for r in rows:
             print("    b = {backlash_um:.4f} um: |mu| {max_multiplier:.4f}{g}, TD repeats every 2T to {td_repeat_2T:.1e}, "
                   "halves differ {td_halves_differ:.3f}; odd RMS ring 1 HB {odd_rms_ring1_hb:.0f} N / TD "
                   "{odd_rms_ring1_td:.0f} N; RMS {rms_rel_error:.2%}, peak {peak_rel_error:.2%}".format(
-                      g=" grazing" if r["grazing"] else "", **r))
+                      g=(" grazing" if r["grazing"] else "") + (f" kink (residual {r['residual']:.1g})" if r["kink"] else ""),
+                      **r))
     return out
 
 

@@ -401,12 +401,19 @@ def _print_curve(label, fr, key: str | None = None) -> None:
                      float(p.alternating_rms_N[1, 0]), float(p.peak_N[0, 0]), float(p.peak_N[1, 0]),
                      f"{p.dynamic_factor:.4f}", f"{p.loss_fraction.max():.3f}",
                      ("stable" if p.stable else f"unstable ({p.stability.kind})")
-                     + (" grazing*" if getattr(p, "grazing", False) else ""), f"{p.stability.max_modulus:.4f}"))
+                     + (" grazing*" if getattr(p, "grazing", False) else "")
+                     + (" kink^" if getattr(p, "kink", False) else ""), f"{p.stability.max_modulus:.4f}"))
     print_table(rows, (key or "speed [rpm]", "f_m [Hz]", "rms sun [N]", "rms ring [N]", "peak sun [N]", "peak ring [N]",
                        "DF", "loss", "stability", "|mu|max"))
     if any(getattr(p, "grazing", False) for p in fr.points):
         print("* grazing: a contact change shallower than the balance's own error of its compression; the "
               "multipliers there are not to be trusted (check in the time domain; docs/steady-state.md, Saltation)")
+    kinks = [p for p in fr.points if getattr(p, "kink", False)]
+    if kinks:
+        print(f"^ kink: {len(kinks)} of {len(fr.points)} orbits accepted on a contact kink (Newton's method cycled "
+              f"across a sample's contact change; residual up to {max(p.residual for p in kinks):.2g} static "
+              "deflections, a converged orbit's ~1e-8): their statistics are approximate -- more harmonics or a "
+              "time-domain check (docs/steady-state.md, Orbits accepted on a contact kink)")
     if fr.not_converged:
         print("not converged (gaps in the curve; each reason says how the curve went on):")
         for f in fr.not_converged:
@@ -511,7 +518,8 @@ def _stretches(stable, gaps) -> list[tuple[int, int, bool]]:
 def frequency_response_figure(curves, checks, metric: str, png, title: str = "", x_key: str | None = None):
     """The curves over the mesh frequency: stable stretches solid, unstable dotted (each stretch
     drawn to the midpoint of the step where stability changes), grazing points as open diamonds
-    (saltation.grazing: their verdict is not reliable), time-domain points as circles,
+    (saltation.grazing: their verdict is not reliable), orbits accepted on a contact kink as crosses
+    (SteadyState.kink: approximate), time-domain points as circles,
     one colour per mesh type; the lines broken at a sweep's requested point without a solution,
     a grey dashed line there."""
     import numpy as np
@@ -522,7 +530,7 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
     fig, ax = plt.subplots(figsize=(7.5, 4.0))
     meshes = (0,) if metric == "dynamic-factor" else (0, 1)
     names = ("sun_planet", "ring_planet")
-    missing_labelled = grazing_labelled = False
+    missing_labelled = grazing_labelled = kink_labelled = False
     bifurcations_labelled: set[str] = set()
     for label, fr in curves:
         f = fr.parameter if x_key else fr.mesh_frequency_Hz
@@ -562,6 +570,12 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
                 ax.plot(f[graze], y[graze], "D", mfc="none", color=colour, ms=5, lw=0,
                         label=None if grazing_labelled else "grazing (verdict unreliable)")
                 grazing_labelled = True
+            # orbits accepted on a contact kink (approximate: their residual is not ~0) as crosses
+            kinked = np.array([bool(getattr(p, "kink", False)) for p in fr.points])
+            if kinked.any():
+                ax.plot(f[kinked], y[kinked], "x", color=colour, ms=7, mew=1.3, lw=0,
+                        label=None if kink_labelled else "accepted on a contact kink (approximate)")
+                kink_labelled = True
         for miss in fr.not_converged:
             # a requested point without a solution: a gap in the lines, marked where it lies; an
             # arclength curve's stretch from its stop to where it resumed: shaded

@@ -25,7 +25,7 @@ VARIABLE_UNITS = [(r"lsc_cycle$", "–"), (r"\.force(_\w+_step)?$|\.back_force$|
                   (r"torque(_in)?$|_torque$", "N·m"), (r"angle(_in)?$", "rad"), (r"power$", "W"),
                   (r"energy$|work$", "J")]
 STEADY_UNITLESS = ("loss_fraction", "back_fraction", "max_multiplier", "dynamic_factor", "stable", "converged",
-                   "iterations")
+                   "iterations", "kink", "grazing")
 PRETTY = {"lsc": "LSC", "lsc_mean": "LSC mean", "rms": "RMS", "p5": "5th percentile", "p95": "95th percentile"}
 
 

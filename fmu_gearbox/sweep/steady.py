@@ -174,6 +174,7 @@ def steady_summary(s, wall_time_s: float) -> dict:
            "period_s": float(s.period_s), "converged": bool(s.converged), "iterations": int(s.iterations),
            "stable": bool(s.stability.stable), "max_multiplier": float(s.stability.max_modulus),
            "grazing": bool(getattr(s.stability, "grazing", False)),
+           "kink": bool(getattr(s, "kink", False)), "residual": float(getattr(s, "residual", 0.0)),
            "instability": s.stability.kind or "", "dynamic_factor": float(s.dynamic_factor),
            "vibration_rms": [float(v) for v in s.vibration_rms]}
     for name in STATS:

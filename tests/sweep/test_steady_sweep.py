@@ -115,7 +115,7 @@ def test_a_3d_steady_sweep_solves_the_3d_model(write_spec, tmp_path):
     steady = ('gearset = "guo2014-pg-b"\ninput_member = "carrier"\noutput_torque_Nm = 5000.0\nharmonics = 6\n'
               'three_d = true\n')
     metrics = ('["steady.alternating_rms_N.ring_planet[1]", "steady.max_multiplier", "steady.vibration_rms[36]", '
-               '"steady.grazing"]')
+               '"steady.grazing", "steady.kink", "steady.residual"]')
     spec = load_spec(write_spec(spec_text('"steady.speed_rpm" = [300.0]\n', metrics=metrics, steady=steady)))
     res = run_sweep(spec, tmp_path / "out", workers=1, progress=False, plot=False)
     assert [r["status"] for r in res.rows] == ["ok"], [r["error"] for r in res.rows]
@@ -126,6 +126,9 @@ def test_a_3d_steady_sweep_solves_the_3d_model(write_spec, tmp_path):
     assert row["steady.max_multiplier"] == pytest.approx(s3.stability.max_modulus, rel=1e-9, abs=0.0)
     assert row["steady.vibration_rms[36]"] == pytest.approx(s3.vibration_rms[35], rel=1e-9, abs=0.0)
     assert row["steady.grazing"] is s3.grazing is False    # no contact change at this point
+    assert row["steady.kink"] is s3.kink is False          # a root: its residual far below the kink's
+    # the residual at Newton's last iterate: round-off sized, not reproducible to digits
+    assert 0.0 <= row["steady.residual"] < 1e-6 and 0.0 <= s3.residual < 1e-6
     planar = write_spec(spec_text('"steady.speed_rpm" = [300.0]\n', metrics=metrics,
                                   steady=steady.replace("three_d = true\n", "")))
     with pytest.raises(ParameterError) as err:

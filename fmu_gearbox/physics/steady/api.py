@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import ParameterError, SimulationError, type_name
-from .balance import HarmonicBalance
+from .balance import KINK_RESIDUAL, HarmonicBalance
 from .blas_threads import single_blas_thread
 from .extremes import refine_extremes
 from .floquet import COARSE_GROUP, COARSE_MARGIN, COARSE_MIN_SAMPLES, COARSE_SPAN, Floquet, floquet, groups
@@ -119,7 +119,10 @@ class SteadyState:
     its static_N); ``vibration_rms`` (n_q): the RMS of each coordinate about its mean [m | rad]
     (seed 000's 'RMS, mean removed' responses; layout.py's order: x, y, theta of carrier, ring,
     sun, then zeta, eta, phi per planet); ``parameter``: the continuation parameter's value (the
-    speed [rpm], or the varied key's value: parameter_response).
+    speed [rpm], or the varied key's value: parameter_response); ``residual``: the largest entry
+    of the balance's scaled residual (static mesh deflections) at Newton's last evaluated
+    iterate -- about 1e-8 or less for an orbit converged to ``tol``, larger for one accepted
+    on a contact kink (``kink``).
     """
 
     speed_rpm: float
@@ -143,10 +146,19 @@ class SteadyState:
     vibration_rms: np.ndarray
     parameter: float = math.nan
     _system: GearSystem | None = field(default=None, repr=False)
+    residual: float = math.nan
 
     @property
     def stable(self) -> bool:
         return self.stability.stable
+
+    @property
+    def kink(self) -> bool:
+        """Accepted on a contact kink: Newton's method cycled across a sample's contact change
+        (a flank opening at one iterate and closing at the next) with steps below the kink
+        tolerance, and the best iterate was taken -- its ``residual`` is not ~0, so its
+        statistics are those of a nearby orbit, not of a solution to ``tol``."""
+        return bool(self.residual > KINK_RESIDUAL)
 
     @property
     def grazing(self) -> bool:
@@ -166,7 +178,8 @@ class SteadyState:
         return {"parameter": self.parameter, "speed_rpm": self.speed_rpm, "mesh_frequency_Hz": self.mesh_frequency_Hz, "period_s": self.period_s,
                 "mesh_periods": self.periods, "converged": self.converged, "iterations": self.iterations,
                 "stable": self.stable, "max_multiplier": self.stability.max_modulus, "instability": self.stability.kind,
-                "grazing": self.grazing, "dynamic_factor": self.dynamic_factor, "vibration_rms": self.vibration_rms.tolist(),
+                "grazing": self.grazing, "residual": self.residual, "kink": self.kink,
+                "dynamic_factor": self.dynamic_factor, "vibration_rms": self.vibration_rms.tolist(),
                 **{f"{name}_{mesh}": getattr(self, name)[i].tolist() for name in _STATS for i, mesh in enumerate(MESHES)}}
 
 
@@ -237,6 +250,11 @@ class FrequencyResponse:
     @property
     def max_multiplier(self):
         return np.array([p.stability.max_modulus for p in self.points])
+
+    @property
+    def kink(self):
+        """Per point: accepted on a contact kink (SteadyState.kink)."""
+        return np.array([p.kink for p in self.points], bool)
 
     @property
     def peak_N(self):
@@ -443,7 +461,7 @@ class Problem:
         vib = np.sqrt(0.5 * np.sum(X[1:] ** 2, axis=0))
         return SteadyState(float(speed), 1.0 / g.mesh_period(speed), T, g.periods, self.basis.k.copy(), X, stab,
                            bool(converged), int(iterations), mean, rms, alt, peak, low, loss, back, static, dyn,
-                           vib, float(p), g)
+                           vib, float(p), g, residual=float(np.max(np.abs(lin.R))))
 
     def _sampled_floquet(self, g, X, lin, speed, contact=None, coarse: bool = False) -> Floquet:
         """The sampled monodromy (floquet.py) from the Jacobians at the balance's samples --

@@ -46,6 +46,11 @@ def _jacobian_fn():
 
 KINK_TOL = 3e-3   # scaled units (static mesh deflections): the accuracy accepted on a contact kink
 KINK_CYCLES = 4   # Newton steps in a row below KINK_TOL without converging: cycling on a kink
+# An orbit accepted on a kink leaves a residual (scaled, largest entry) of 8e-4 to 0.13 on seed
+# 000's set-ups, a converged one at most 1.2e-7 (measured over the README curve and the backlash
+# band's T and 2T curves at H = 8 and 12): between them, the mark of one accepted on a kink
+# (SteadyState.kink)
+KINK_RESIDUAL = 1e-5
 # Reusing a neighbour's Jacobian (``solve(..., reuse=True)``, a sweep): Newton's method with the
 # Jacobian's action computed from the time-domain Jacobians df/dx, df/dv kept from the last
 # Newton iteration at the new period (``jacobian_times``: small products with the basis and
