@@ -412,7 +412,7 @@ def _print_curve(label, fr, key: str | None = None) -> None:
     if kinks:
         print(f"^ kink: {len(kinks)} of {len(fr.points)} orbits accepted on a contact kink (Newton's method cycled "
               f"across a sample's contact change; residual up to {max(p.residual for p in kinks):.2g} static "
-              "deflections, a converged orbit's ~1e-8): their statistics are approximate -- check them in the time "
+              "deflections, a converged orbit's at most ~1e-7): their statistics are approximate -- check them in the time "
               "domain, --check-time-domain (docs/steady-state.md, Orbits accepted on a contact kink)")
     if fr.not_converged:
         print("not converged (gaps in the curve; each reason says how the curve went on):")

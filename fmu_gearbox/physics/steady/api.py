@@ -121,7 +121,7 @@ class SteadyState:
     sun, then zeta, eta, phi per planet); ``parameter``: the continuation parameter's value (the
     speed [rpm], or the varied key's value: parameter_response); ``residual``: the largest entry
     of the balance's scaled residual (static mesh deflections) at Newton's last evaluated
-    iterate -- about 1e-8 or less for an orbit converged to ``tol``, larger for one accepted
+    iterate -- at most ~1e-7 for an orbit converged to ``tol``, larger for one accepted
     on a contact kink (``kink``).
     """
 
