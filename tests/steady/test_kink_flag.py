@@ -47,6 +47,25 @@ def test_marked_orbits_are_not_roots_and_unmarked_ones_are(band):
             assert rep.converged and not rep.kink and rep.iterations <= 3, pt.parameter
 
 
+def test_an_independent_solver_finds_no_root_at_a_marked_orbit(band):
+    """Not a root Newton's method missed: MINPACK's Levenberg-Marquardt (scipy) from a marked orbit
+    stalls at the same residual -- a local minimum of the residual's norm, not a zero."""
+    from scipy.optimize import root
+
+    hb = band._problem.hb
+    marked = [pt for pt in band.points if pt.kink]
+    for pt in marked:
+        def residual(z, p=pt.parameter):
+            return hb.evaluate(z, p, jacobian=False).R
+
+        def jacobian(z, p=pt.parameter):
+            return hb.evaluate(z, p).J
+
+        sol = root(residual, hb.rescale(pt.coefficients), jac=jacobian, method="lm",
+                   options={"xtol": 1e-12, "ftol": 1e-14})
+        assert float(np.max(np.abs(residual(sol.x)))) > 0.5 * pt.residual
+
+
 def test_a_curve_without_contact_changes_has_no_marked_orbit():
     ov = {k: v for k, v in GEAR.items() if "profile_error" not in k}
     fr = fg.frequency_response("guo2014-pg-b", (40.0, 60.0), 5000.0, input_member="carrier", overrides=ov,
