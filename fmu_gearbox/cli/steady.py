@@ -567,14 +567,12 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
             # grazing points (a contact change shallower than the balance resolves: the verdict
             # there is not reliable) as open diamonds on the curve
             if graze.any():
-                ax.plot(f[graze], y[graze], "D", mfc="none", color=colour, ms=5, lw=0,
-                        label=None if grazing_labelled else "grazing (verdict unreliable)")
+                ax.plot(f[graze], y[graze], "D", mfc="none", color=colour, ms=5, lw=0)
                 grazing_labelled = True
             # orbits accepted on a contact kink (approximate: their residual is not ~0) as crosses
             kinked = np.array([bool(getattr(p, "kink", False)) for p in fr.points])
             if kinked.any():
-                ax.plot(f[kinked], y[kinked], "x", color=colour, ms=7, mew=1.3, lw=0,
-                        label=None if kink_labelled else "accepted on a contact kink (approximate)")
+                ax.plot(f[kinked], y[kinked], "x", color=colour, ms=7, mew=1.3, lw=0)
                 kink_labelled = True
         for miss in fr.not_converged:
             # a requested point without a solution: a gap in the lines, marked where it lies; an
@@ -587,6 +585,11 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
                 to = fr.points[miss.index].parameter if x_key else fr.points[miss.index].mesh_frequency_Hz
                 ax.axvspan(min(at, to), max(at, to), color="0.85", lw=0, label=label)
             missing_labelled = True
+    # the point marks drawn in each curve's colours, named once in black (not inside a mesh's entries)
+    if grazing_labelled:
+        ax.plot([], [], "D", mfc="none", color="k", ms=5, lw=0, label="grazing (verdict unreliable)")
+    if kink_labelled:
+        ax.plot([], [], "x", color="k", ms=7, mew=1.3, lw=0, label="accepted on a contact kink (approximate)")
     p0 = curves[0][1].points[0]
     for c_i, c in enumerate(checks):
         # the mesh frequency of the check's speed (f_m is proportional to the speed)
