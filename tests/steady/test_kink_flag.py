@@ -15,14 +15,11 @@ import fmu_gearbox as fg
 from fmu_gearbox.cli.main import main
 from fmu_gearbox.physics.steady.balance import KINK_RESIDUAL
 
-# seed 000's PG-B at 341 Hz with the ring-planet backlash closing from 7.5 to 3.5 um: the back
-# flanks come into contact, and at H = 8 the sweep accepts two orbits on a kink (4.0 and 3.75 um)
-GEAR = {"carrier.bearing_to": "housing", "carrier.bearing_stiffness_N_per_m": 1.8947e9,
-        "mesh.sun_planet.model": "fourier", "mesh.ring_planet.model": "fourier",
-        "mesh.sun_planet.fourier_cos": [0.45], "mesh.ring_planet.fourier_cos": [0.45],
-        "mesh.sun_planet.profile_error_um": [10], "mesh.ring_planet.profile_error_um": [10],
-        "mesh.sun_planet.backlash_um": 133.3}
-KEY = "mesh.ring_planet.backlash_um"
+from .test_subharmonic import BACKLASH as KEY, GEAR
+
+# seed 000's PG-B at 341 Hz with the ring-planet backlash closing from 4.5 to 3.5 um (the set-up of
+# the period-doubling tests): the back flanks come into contact, and at H = 8 the sweep accepts
+# two orbits on a kink (4.0 and 3.75 um)
 VALUES = [4.5, 4.25, 4.0, 3.75, 3.5]
 
 
