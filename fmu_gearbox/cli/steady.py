@@ -585,11 +585,14 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
                 to = fr.points[miss.index].parameter if x_key else fr.points[miss.index].mesh_frequency_Hz
                 ax.axvspan(min(at, to), max(at, to), color="0.85", lw=0, label=label)
             missing_labelled = True
-    # the point marks drawn in each curve's colours, named once in black (not inside a mesh's entries)
-    if grazing_labelled:
-        ax.plot([], [], "D", mfc="none", color="k", ms=5, lw=0, label="grazing (verdict unreliable)")
-    if kink_labelled:
-        ax.plot([], [], "x", color="k", ms=7, mew=1.3, lw=0, label="accepted on a contact kink (approximate)")
+    # the point marks drawn in each curve's colours, named once in black (legend-only handles, not
+    # lines on the axes; not inside a mesh's entries)
+    from matplotlib.lines import Line2D
+
+    marks = ([Line2D([], [], marker="D", mfc="none", color="k", ms=5, ls="none", label="grazing (verdict unreliable)")]
+             if grazing_labelled else [])
+    marks += ([Line2D([], [], marker="x", color="k", ms=7, mew=1.3, ls="none",
+                      label="accepted on a contact kink (approximate)")] if kink_labelled else [])
     p0 = curves[0][1].points[0]
     for c_i, c in enumerate(checks):
         # the mesh frequency of the check's speed (f_m is proportional to the speed)
@@ -603,5 +606,5 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
     ax.set_ylabel(f"{what} [{unit}]" if unit != "-" else what)
     if title:
         ax.set_title(title)
-    legend_outside(ax)
+    legend_outside(ax, extra=marks)
     return save(fig, png)

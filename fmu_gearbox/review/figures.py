@@ -38,9 +38,11 @@ def axis_label(quantity: str, unit: str) -> str:
     return f"{quantity} [{shown}]"
 
 
-def legend_outside(ax, **kw):
-    """The legend to the right of the axes, never on the data (returned; None without entries)."""
+def legend_outside(ax, extra=(), **kw):
+    """The legend to the right of the axes, never on the data (returned; None without entries).
+    ``extra``: legend-only handles (artists not on the axes) after the axes' own entries."""
     handles, labels = ax.get_legend_handles_labels()
+    handles, labels = handles + list(extra), labels + [h.get_label() for h in extra]
     if handles:
         return ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
                          frameon=False, **kw)
