@@ -23,6 +23,12 @@ from .resume import ARC_STEP
 MAX_BRANCH_POINTS = 20      # x the curve's points: the 2T branch's budget
 
 
+def _grazing_words(stable, unstable) -> str:
+    """The clause a failed branch start adds where either point beside the bifurcation grazes."""
+    return ("; the point is grazing (its multipliers are not to be trusted)"
+            if unstable.grazing or stable.grazing else "")
+
+
 def _bracket(curve, index, branch_points: bool = False):
     """(the point on the unstable side, the one on the stable side) of the stability change whose
     first point on the new side is points[index]; ParameterError unless it is a period doubling
@@ -142,8 +148,7 @@ def _switch_branch(curve, index, max_points, known=()):
                               f"at {p:.6g}{unit} and the arclength corrector from the T orbit plus +- "
                               f"{len(tried) // 4} multiples of the Floquet eigenvector "
                               f"({', '.join(outcomes)}) -- the T orbit itself, or no convergence"
-                              + ("; the point is grazing (its multipliers are not to be trusted)"
-                                 if unstable.grazing or stable.grazing else ""))
+                              + _grazing_words(stable, unstable))
     first = doubled.record(start.z, start.lin, start.p, 0, True)
     for other in known:
         if _on_branch(first, other) is not None:
@@ -252,8 +257,7 @@ def _switch_branch_point(curve, index, unstable, stable, max_points, known=()):
                               f"at {near.parameter:.6g}{unit} plus +- {len(AMPLITUDES)} multiples of the bordered "
                               f"Jacobian's second null direction ({', '.join(outcomes)}) -- the curve's own orbit, "
                               f"or no convergence"
-                              + ("; the point is grazing (its multipliers are not to be trusted)"
-                                 if unstable.grazing or stable.grazing else ""))
+                              + _grazing_words(stable, unstable))
     sides, records, first_plus = [], [], 0
     for sign in (-1, 1):
         start = found.get(sign)
