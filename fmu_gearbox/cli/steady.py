@@ -530,7 +530,8 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
     fig, ax = plt.subplots(figsize=(7.5, 4.0))
     meshes = (0,) if metric == "dynamic-factor" else (0, 1)
     names = ("sun_planet", "ring_planet")
-    missing_labelled = grazing_labelled = kink_labelled = False
+    missing_labelled = False
+    grazing_drawn = kink_drawn = False     # the point marks, named once after the curves
     bifurcations_labelled: set[str] = set()
     for label, fr in curves:
         f = fr.parameter if x_key else fr.mesh_frequency_Hz
@@ -568,12 +569,12 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
             # there is not reliable) as open diamonds on the curve
             if graze.any():
                 ax.plot(f[graze], y[graze], "D", mfc="none", color=colour, ms=5, lw=0)
-                grazing_labelled = True
+                grazing_drawn = True
             # orbits accepted on a contact kink (approximate: their residual is not ~0) as crosses
             kinked = np.array([bool(getattr(p, "kink", False)) for p in fr.points])
             if kinked.any():
                 ax.plot(f[kinked], y[kinked], "x", color=colour, ms=7, mew=1.3, lw=0)
-                kink_labelled = True
+                kink_drawn = True
         for miss in fr.not_converged:
             # a requested point without a solution: a gap in the lines, marked where it lies; an
             # arclength curve's stretch from its stop to where it resumed: shaded
@@ -590,9 +591,9 @@ def frequency_response_figure(curves, checks, metric: str, png, title: str = "",
     from matplotlib.lines import Line2D
 
     marks = ([Line2D([], [], marker="D", mfc="none", color="k", ms=5, ls="none", label="grazing (verdict unreliable)")]
-             if grazing_labelled else [])
+             if grazing_drawn else [])
     marks += ([Line2D([], [], marker="x", color="k", ms=7, mew=1.3, ls="none",
-                      label="accepted on a contact kink (approximate)")] if kink_labelled else [])
+                      label="accepted on a contact kink (approximate)")] if kink_drawn else [])
     p0 = curves[0][1].points[0]
     for c_i, c in enumerate(checks):
         # the mesh frequency of the check's speed (f_m is proportional to the speed)
